@@ -3,10 +3,27 @@
 Pure functions of numpy arrays and floats, in SI units, one module per section of the paper, plus
 ``param.Parameterized`` classes (:class:`Coach`, :class:`Scenario`) that hold a vehicle and a scenario.
 Importing this package loads neither Panel nor HoloViews.
+
+>>> import rollover
+>>> round(rollover.critical_sliding_velocity(1.9951, 1.083, k1=1/3, g=9.787) * 3.6, 2)
+15.6
 """
+from . import paper
 from .coach import Coach
 from .critical_speed import K1_CORRECTED, K1_UNIFORM, STANDARD_GRAVITY, critical_sliding_velocity
+from .domain import ALWAYS_ROLLS, CRITICAL, OUTSIDE_MODEL, STATUS_REASONS, CriticalForce
+from .obstacle_impact import obstacle_critical_force, obstacle_critical_force_solution, obstacle_min_duration
+from .scenario import KMH, Scenario, from_kmh, to_kmh
+from .two_vehicle_impact import (COMPONENTS, VARIANTS, two_vehicle_critical_force,
+                                 two_vehicle_critical_force_solution)
 
 __version__ = "0.1.0"
 
-__all__ = ["Coach", "critical_sliding_velocity", "K1_UNIFORM", "K1_CORRECTED", "STANDARD_GRAVITY"]
+__all__ = [
+    "Coach", "Scenario", "paper",
+    "critical_sliding_velocity", "obstacle_critical_force", "obstacle_critical_force_solution",
+    "obstacle_min_duration", "two_vehicle_critical_force", "two_vehicle_critical_force_solution",
+    "CriticalForce", "CRITICAL", "ALWAYS_ROLLS", "OUTSIDE_MODEL", "STATUS_REASONS",
+    "VARIANTS", "COMPONENTS", "K1_UNIFORM", "K1_CORRECTED", "STANDARD_GRAVITY",
+    "KMH", "to_kmh", "from_kmh",
+]

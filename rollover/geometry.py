@@ -42,7 +42,7 @@ def static_stability_factor(track, cg_height):
 
     Examples
     --------
-    >>> round(static_stability_factor(1.9951, 1.083), 4)
+    >>> round(float(static_stability_factor(1.9951, 1.083)), 4)
     0.9211
     """
     return np.asarray(track, dtype=float) / (2.0 * np.asarray(cg_height, dtype=float)) + 0.0
@@ -90,7 +90,7 @@ def pivot_roll_inertia(roll_inertia, mass, track, cg_height):
 
     Examples
     --------
-    >>> float(pivot_roll_inertia(1.0, 2.0, 2.0, 1.0))
+    >>> round(float(pivot_roll_inertia(1.0, 2.0, 2.0, 1.0)), 12)
     5.0
     """
     return np.asarray(roll_inertia, dtype=float) + np.asarray(mass, dtype=float) * pivot_radius(track, cg_height) ** 2

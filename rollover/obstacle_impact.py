@@ -1,0 +1,222 @@
+r"""§2.1 of the paper: critical impact force of a coach tripping on a road obstacle (eqs 1–14).
+
+During an impact of duration Δt a constant horizontal force F_Tf acts at the wheel contact A
+(eq 1). With small angles (eq 2) the coach rolls about A with θ'' = M_T / T_xx (eqs 4–5),
+M_T = F_Tf H_g − m g T/2, T_xx = I_xx + m T²/4, so at the end of the impact (eqs 7–11)
+
+.. math::
+
+    ω_1 = \frac{M_T}{T_{xx}}Δt,\quad V_{z1} = \frac{T}{2}ω_1,\quad z_1 = \frac{T M_T}{4 T_{xx}}Δt^2,
+    \quad V_{y1} = V_{y0} - \frac{F_{Tf}}{m}Δt.
+
+The coach rolls 90° when the kinetic energy left after the impact lifts the CG over A. Printed,
+eq (12) reads :math:`I_{xx}ω_1^2 + \ldots = mg(\sqrt{W_T^2/4} + H_g^2 - H_g - z_1)`; it has two typos
+(⚑ the ½ on I_xx ω1² is missing; ⚑ the bracket of the square root is misplaced), and eq (13) repeats
+the second. With both corrected,
+
+.. math::
+
+    \tfrac12 I_{xx}ω_1^2 + \tfrac12 m V_{z1}^2 + \tfrac12 m V_{y1}^2 = m g (R_1 - H_g - z_1),
+
+and substituting k_G = F_Tf/(m g) gives eq (14) exactly as printed:
+
+.. math::
+
+    (k_G - s)^2Δt^2 + s(k_G - s)Δt^2 + β\left(\frac{V_{y0}}{g} - k_GΔt\right)^2 = γ,\qquad
+    s = \frac{T}{2H_g},\ β = \frac{T_{xx}}{m H_g^2},\ γ = \frac{2T_{xx}}{m g H_g}\left(\sqrt{s^2+1}-1\right).
+
+As a quadratic in k_G, :math:`(1+β)Δt^2 k^2 - (sΔt^2 + 2βV_{y0}Δt/g)k + βV_{y0}^2/g^2 - γ = 0`.
+Its discriminant is positive for every Δt only while V_y0 ≤ CVS (eq 28); above CVS the lateral
+kinetic energy alone exceeds the lifting energy, and real roots exist only for Δt beyond
+:func:`obstacle_min_duration`. The smaller root is an artefact of counting lateral kinetic energy
+as lifting energy (a weak, long push leaves V_y1 large); the critical force is the larger root, and
+it is physical only where it gives a positive roll moment, k_G > s.
+
+References
+----------
+.. [1] Wu, X.; Wang, Z.; Chen, S. Critical Impact Force and Rollover Velocity of Coach Tripped
+   Rollover. Symmetry 2024, 16, 543, §2.1, eqs (1)–(14).
+.. [2] Cooperrider, N.K.; Thomas, T.M.; Hammoud, S.A. Testing and Analysis of Vehicle Rollover
+   Behavior. SAE 900366, 1990.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ._validation import check_nonnegative, check_positive
+from .critical_speed import STANDARD_GRAVITY
+from .domain import classify, larger_root
+
+__all__ = [
+    "obstacle_critical_force",
+    "obstacle_critical_force_solution",
+    "obstacle_energy_coefficients",
+    "obstacle_energy_residual",
+    "obstacle_min_duration",
+]
+
+
+def obstacle_energy_coefficients(track, cg_height, roll_inertia, mass, g=STANDARD_GRAVITY):
+    """The constants s, β, γ of eq (14).
+
+    Parameters
+    ----------
+    track, cg_height : float or array_like
+        T and H_g [m].
+    roll_inertia : float or array_like
+        I_xx about the CG [kg m²].
+    mass : float or array_like
+        m [kg]; only I_xx/m matters.
+    g : float
+        [m/s²].
+
+    Returns
+    -------
+    s : float or ndarray
+        T / (2 H_g) [-], the static tipping force coefficient.
+    beta : float or ndarray
+        T_xx / (m H_g²) [-], T_xx = I_xx + m T²/4 (eq 4).
+    gamma : float or ndarray
+        2 T_xx (√(s²+1) − 1) / (m g H_g) [s²].
+
+    Examples
+    --------
+    >>> s, beta, gamma = obstacle_energy_coefficients(2.0, 1.0, 1.0, 1.0, g=10.0)
+    >>> float(s), float(beta), round(float(gamma), 6)
+    (1.0, 2.0, 0.165685)
+    """
+    track = np.asarray(track, dtype=float)
+    cg_height = np.asarray(cg_height, dtype=float)
+    s = track / (2.0 * cg_height)
+    specific_txx = np.asarray(roll_inertia, dtype=float) / np.asarray(mass, dtype=float) + track**2 / 4.0
+    beta = specific_txx / cg_height**2
+    gamma = 2.0 * specific_txx / (g * cg_height) * (np.sqrt(s**2 + 1.0) - 1.0)
+    return s, beta, gamma
+
+
+def obstacle_energy_residual(k_g, duration, lateral_speed, *, track, cg_height, roll_inertia, mass,
+                             g=STANDARD_GRAVITY):
+    """Left minus right side of eq (14) [s²]: > 0 means the impact rolls the coach (in the model).
+
+    Examples
+    --------
+    >>> round(float(obstacle_energy_residual(0.0, 0.1, 0.0, track=2.0, cg_height=1.0,
+    ...                                      roll_inertia=1.0, mass=1.0, g=10.0)), 6)
+    -0.165685
+    """
+    s, beta, gamma = obstacle_energy_coefficients(track, cg_height, roll_inertia, mass, g)
+    k, dt, v = (np.asarray(x, dtype=float) for x in (k_g, duration, lateral_speed))
+    return (k - s) ** 2 * dt**2 + s * (k - s) * dt**2 + beta * (v / g - k * dt) ** 2 - gamma
+
+
+def obstacle_critical_force_solution(duration, lateral_speed, *, track, cg_height, roll_inertia, mass,
+                                     g=STANDARD_GRAVITY):
+    """Critical force coefficient of eq (14) with its domain classification.
+
+    Same parameters as :func:`obstacle_critical_force`.
+
+    Returns
+    -------
+    rollover.domain.CriticalForce
+        ``value`` (k_G or NaN), ``root`` (the larger real root, NaN if none) and ``status``:
+        CRITICAL; ALWAYS_ROLLS where no real root exists (V_y0 > CVS and Δt below
+        :func:`obstacle_min_duration`); OUTSIDE_MODEL where the root is ≤ T/(2H_g).
+
+    Examples
+    --------
+    >>> sol = obstacle_critical_force_solution([0.01, 0.1], 20 / 3.6, track=1.9951, cg_height=1.083,
+    ...                                        roll_inertia=11529, mass=10138, g=9.787)
+    >>> sol.reason.tolist()[0]
+    'every impact rolls the vehicle over in this model (the lateral speed alone carries enough energy: no real root)'
+    """
+    duration = check_positive("duration", duration, "s")
+    lateral_speed = check_nonnegative("lateral_speed", lateral_speed, "m/s")
+    _check_vehicle(track, cg_height, roll_inertia, mass, g)
+    s, beta, gamma = obstacle_energy_coefficients(track, cg_height, roll_inertia, mass, g)
+    dt, v = duration, lateral_speed
+    a = (1.0 + beta) * dt**2
+    b = -(s * dt**2 + 2.0 * beta * v * dt / g)
+    c = beta * v**2 / g**2 - gamma
+    root = larger_root(a, b, c)
+    # eq (4): the roll moment F H_g - m g T/2 is positive only for k_G > T/(2 H_g)
+    return classify(root, root > s)
+
+
+def obstacle_critical_force(duration, lateral_speed, *, track, cg_height, roll_inertia, mass,
+                            g=STANDARD_GRAVITY):
+    r"""Critical impact force coefficient k_G = F_Tf/(m g) of a coach tripping on an obstacle [-] (eq 14).
+
+    The larger root of eq (14) (derived from the corrected eq 12, see the module docstring): an
+    impact of constant force k_G m g lasting ``duration`` rolls the coach 90° when k_G exceeds it.
+
+    Parameters
+    ----------
+    duration : float or array_like
+        Collision duration Δt [s], > 0.
+    lateral_speed : float or array_like
+        Initial lateral CG speed V_y0 [m/s], >= 0. Broadcasts against ``duration``.
+    track : float
+        Track width T [m].
+    cg_height : float
+        CG height H_g [m].
+    roll_inertia : float
+        Roll inertia about the CG I_xx [kg m²].
+    mass : float
+        m [kg]. Only I_xx/m enters: with I_xx = k1 m R1² the mass cancels.
+    g : float, default 9.80665
+        [m/s²].
+
+    Returns
+    -------
+    ndarray
+        k_G [-]; NaN where no critical force exists (no real root: every impact rolls the coach in
+        this model; or a root k_G <= T/(2 H_g): a negative roll moment, outside the model).
+        Ask :func:`obstacle_critical_force_solution` why.
+
+    Notes
+    -----
+    As Δt → 0, k_G Δt tends to a constant impulse J/(m g). For long impacts the root falls below
+    T/(2H_g) (for V_y0 = 0 it tends to s/(1+β)) because the lateral kinetic energy that the force
+    itself gives the coach is counted as lifting energy: those points are outside the model.
+
+    Examples
+    --------
+    >>> k = obstacle_critical_force([0.05, 0.5], 10 / 3.6, track=1.9951, cg_height=1.083,
+    ...                             roll_inertia=11529, mass=10138, g=9.787)
+    >>> [round(float(x), 3) for x in k]
+    [7.618, 1.057]
+
+    References
+    ----------
+    .. [1] Wu, Wang & Chen (2024), Symmetry 16, 543, eqs (1)–(14).
+    """
+    return obstacle_critical_force_solution(duration, lateral_speed, track=track, cg_height=cg_height,
+                                            roll_inertia=roll_inertia, mass=mass, g=g).value
+
+
+def obstacle_min_duration(lateral_speed, *, track, cg_height, roll_inertia, mass, g=STANDARD_GRAVITY):
+    r"""Shortest collision duration for which eq (14) has a real root [s].
+
+    Zero while V_y0 <= CVS. Above CVS the discriminant of eq (14) divided by Δt²,
+    :math:`(sΔt + 2βV/g)^2 - 4(1+β)(βV^2/g^2 - γ)`, is negative for
+    :math:`Δt < \left(2\sqrt{(1+β)(βV^2/g^2-γ)} - 2βV/g\right)/s`.
+
+    Examples
+    --------
+    >>> float(obstacle_min_duration(1.0, track=1.9951, cg_height=1.083, roll_inertia=11529, mass=10138))
+    0.0
+    """
+    v = check_nonnegative("lateral_speed", lateral_speed, "m/s")
+    _check_vehicle(track, cg_height, roll_inertia, mass, g)
+    s, beta, gamma = obstacle_energy_coefficients(track, cg_height, roll_inertia, mass, g)
+    excess = (1.0 + beta) * (beta * v**2 / g**2 - gamma)
+    threshold = (2.0 * np.sqrt(np.maximum(excess, 0.0)) - 2.0 * beta * v / g) / s
+    return np.maximum(threshold, 0.0) + 0.0
+
+
+def _check_vehicle(track, cg_height, roll_inertia, mass, g):
+    check_positive("track", track, "m")
+    check_positive("cg_height", cg_height, "m")
+    check_positive("roll_inertia", roll_inertia, "kg m^2")
+    check_positive("mass", mass, "kg")
+    check_positive("g", g, "m/s^2")
