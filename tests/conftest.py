@@ -1,0 +1,56 @@
+"""Shared fixtures. Browser tests drive Debian's Chromium (/usr/bin/chromium) with Playwright.
+
+Playwright's own browser download does not work on these machines, so we launch the system
+Chromium with the flags the workplace requires and a fresh user-data dir per test session. In CI
+(``CI=true``) a missing Chromium is an error, not a skip: the browser tests must run.
+"""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import pytest
+
+CHROMIUM = os.environ.get("ROLLOVER_CHROMIUM", "/usr/bin/chromium")
+CHROMIUM_ARGS = [
+    "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+    "--disable-background-networking", "--disable-component-update", "--disable-sync",
+]
+ARTIFACTS = Path(__file__).resolve().parent.parent / "test-artifacts"
+
+
+def _browser_unavailable_reason():
+    if not Path(CHROMIUM).exists():
+        return f"Chromium not found at {CHROMIUM} (apt-get install chromium)"
+    try:
+        import playwright.sync_api  # noqa: F401
+    except ImportError:
+        return "the playwright Python package is not installed"
+    return None
+
+
+@pytest.fixture(scope="session")
+def artifacts_dir():
+    """Folder for screenshots and other test artifacts (git-ignored)."""
+    ARTIFACTS.mkdir(exist_ok=True)
+    return ARTIFACTS
+
+
+@pytest.fixture(scope="session")
+def browser():
+    """A headless Playwright Chromium (Debian's binary), shared by the session's browser tests."""
+    reason = _browser_unavailable_reason()
+    if reason:
+        if os.environ.get("CI"):
+            pytest.fail(f"browser tests must run in CI: {reason}")
+        pytest.skip(reason)
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as pw:
+        # launch() starts Chromium with a fresh temporary profile (user-data dir) of its own,
+        # deleted on close; Playwright refuses an explicit --user-data-dir here.
+        chromium = pw.chromium.launch(executable_path=CHROMIUM, headless=True, args=CHROMIUM_ARGS)
+        try:
+            yield chromium
+        finally:
+            chromium.close()
