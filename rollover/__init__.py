@@ -8,7 +8,7 @@ Importing this package loads neither Panel nor HoloViews.
 >>> round(rollover.critical_sliding_velocity(1.9951, 1.083, k1=1/3, g=9.787) * 3.6, 2)
 15.6
 """
-from . import paper
+from . import paper, presets
 from .coach import Coach
 from .critical_speed import K1_CORRECTED, K1_UNIFORM, STANDARD_GRAVITY, critical_sliding_velocity
 from .domain import ALWAYS_ROLLS, CRITICAL, OUTSIDE_MODEL, STATUS_REASONS, CriticalForce
