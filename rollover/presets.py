@@ -54,9 +54,8 @@ def coach_from_preset(name, path=None, **overrides):
         raise ValueError(f"preset must be one of {', '.join(map(repr, presets))} (got {name!r})")
     entry = presets[name]
     values = dict(entry["overrides"])
-    values.update(overrides)
-    coach = Coach.paper(**values)
-    coach.name = name
+    values["name"] = name
     if name != PAPER_PRESET:
-        coach.source = entry["source"]
-    return coach
+        values["source"] = entry["source"]
+    values.update(overrides)
+    return Coach.paper(**values)
