@@ -12,6 +12,7 @@ from . import paper, presets
 from .coach import Coach
 from .critical_speed import K1_CORRECTED, K1_UNIFORM, STANDARD_GRAVITY, critical_sliding_velocity
 from .domain import ALWAYS_ROLLS, CRITICAL, OUTSIDE_MODEL, STATUS_REASONS, CriticalForce
+from .paper_check import Finding, paper_check
 from .obstacle_impact import obstacle_critical_force, obstacle_critical_force_solution, obstacle_min_duration
 from .scenario import KMH, Scenario, from_kmh, to_kmh
 from .two_vehicle_impact import (COMPONENTS, VARIANTS, two_vehicle_critical_force,
@@ -20,7 +21,7 @@ from .two_vehicle_impact import (COMPONENTS, VARIANTS, two_vehicle_critical_forc
 __version__ = "0.1.0"
 
 __all__ = [
-    "Coach", "Scenario", "paper",
+    "Coach", "Scenario", "paper", "presets", "paper_check", "Finding",
     "critical_sliding_velocity", "obstacle_critical_force", "obstacle_critical_force_solution",
     "obstacle_min_duration", "two_vehicle_critical_force", "two_vehicle_critical_force_solution",
     "CriticalForce", "CRITICAL", "ALWAYS_ROLLS", "OUTSIDE_MODEL", "STATUS_REASONS",
