@@ -5,9 +5,11 @@ Every public model function validates its physical parameters here so that a bad
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
-__all__ = ["check_positive", "check_nonnegative", "check_range", "check_finite", "check_choice"]
+__all__ = ["check_positive", "check_nonnegative", "check_range", "check_finite", "check_choice", "scalar_or_array"]
 
 
 def _as_array(name, value):
@@ -18,8 +20,15 @@ def _as_array(name, value):
     return arr
 
 
+_SCALARS = (float, int, np.float64)
+
+
 def check_finite(name, value):
-    """Return ``value`` as a float array; raise ``ValueError`` if any element is NaN or infinite."""
+    """Return ``value`` as a float (array); raise ``ValueError`` if any element is NaN or infinite."""
+    if type(value) in _SCALARS:  # fast path: the dashboard calls these many times per update
+        if not math.isfinite(value):
+            raise ValueError(f"{name} must be finite (got {value!r})")
+        return float(value)
     arr = _as_array(name, value)
     if not np.all(np.isfinite(arr)):
         raise ValueError(f"{name} must be finite (got {value!r})")
@@ -27,17 +36,17 @@ def check_finite(name, value):
 
 
 def check_positive(name, value, unit=""):
-    """Require ``0 < value < inf`` element-wise; return the value as a float array."""
+    """Require ``0 < value < inf`` element-wise; return the value as a float (array)."""
     arr = check_finite(name, value)
-    if np.any(arr <= 0):
+    if (arr <= 0) if type(arr) is float else np.any(arr <= 0):
         raise ValueError(f"{name} must be > 0{(' ' + unit) if unit else ''} and finite (got {value!r})")
     return arr
 
 
 def check_nonnegative(name, value, unit=""):
-    """Require ``0 <= value < inf`` element-wise; return the value as a float array."""
+    """Require ``0 <= value < inf`` element-wise; return the value as a float (array)."""
     arr = check_finite(name, value)
-    if np.any(arr < 0):
+    if (arr < 0) if type(arr) is float else np.any(arr < 0):
         raise ValueError(f"{name} must be >= 0{(' ' + unit) if unit else ''} and finite (got {value!r})")
     return arr
 

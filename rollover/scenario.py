@@ -59,15 +59,22 @@ class Scenario(param.Parameterized):
 
     # ---- sampling ---------------------------------------------------------------------------
     def durations(self):
-        """Log-spaced collision durations Δt [s] between ``duration_min`` and ``duration_max``."""
-        lo, hi = sorted((self.duration_min, self.duration_max))
-        return np.geomspace(lo, hi, self.n_durations)
+        """Log-spaced collision durations Δt [s] between ``duration_min`` and ``duration_max`` (read-only)."""
+        key = (self.duration_min, self.duration_max, self.n_durations)
+        cached = getattr(self, "_durations_cache", None)
+        if cached is None or cached[0] != key:
+            lo, hi = sorted(key[:2])
+            dt = np.geomspace(lo, hi, self.n_durations)
+            dt.flags.writeable = False  # shared between calls: callers must not modify it in place
+            self._durations_cache = cached = (key, dt)
+        return cached[1]
 
     # ---- §2.1 -----------------------------------------------------------------------------
     def obstacle_curve(self, lateral_speed=None, cg_height=None, durations=None):
         """k_G–Δt of eq (14) as a :class:`~rollover.domain.CriticalForce` (§2.1).
 
-        ``lateral_speed`` [m/s] and ``cg_height`` [m] override the scenario's for family curves.
+        ``lateral_speed`` [m/s] and ``cg_height`` [m] override the scenario's for family curves; pass a
+        column (shape ``(n, 1)``) to get a whole family in one call, one row per member.
         """
         kw = self.coach.model_kwargs()
         if cg_height is not None:
@@ -87,7 +94,10 @@ class Scenario(param.Parameterized):
     # ---- §2.2 -----------------------------------------------------------------------------
     def two_vehicle_curve(self, component, lateral_speed=None, impact_height=None, variant=None,
                           durations=None):
-        """k_Gy (component "y") or k_Gz ("z") against Δt as a CriticalForce (§2.2)."""
+        """k_Gy (component "y") or k_Gz ("z") against Δt as a CriticalForce (§2.2).
+
+        ``lateral_speed`` [m/s] and ``impact_height`` [m] may be columns (shape ``(n, 1)``) for a family.
+        """
         kw = self.coach.model_kwargs()
         dt = self.durations() if durations is None else durations
         return two_vehicle_critical_force_solution(

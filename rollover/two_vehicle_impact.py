@@ -77,14 +77,12 @@ def two_vehicle_energy_coefficients(track, cg_height, roll_inertia, mass, g=STAN
     Examples
     --------
     >>> c = two_vehicle_energy_coefficients(2.0, 1.0, 1.0, 1.0, g=10.0)
-    >>> round(c["rho"], 6), round(c["lam"], 6)
+    >>> round(float(c["rho"]), 6), round(float(c["lam"]), 6)
     (0.75, 0.5625)
     """
-    track = float(track)
-    cg_height = float(cg_height)
-    roll_inertia = float(roll_inertia)
-    mass = float(mass)
-    r1 = float(pivot_radius(track, cg_height))
+    track, cg_height, roll_inertia, mass = (np.asarray(v, dtype=float) for v in
+                                            (track, cg_height, roll_inertia, mass))
+    r1 = pivot_radius(track, cg_height)
     i_d = roll_inertia + mass * r1**2
     i_e = i_d + mass * track**2 / 4.0
     lam = i_d**2 / (mass * track**2 * i_e)
@@ -123,14 +121,14 @@ def two_vehicle_critical_force_solution(duration, lateral_speed, *, component, t
     check_choice("variant", variant, VARIANTS)
     check_positive("track", track, "m")
     check_positive("cg_height", cg_height, "m")
-    impact_height = float(check_positive("impact_height", impact_height, "m"))
+    impact_height = check_positive("impact_height", impact_height, "m")
     check_positive("roll_inertia", roll_inertia, "kg m^2")
     check_positive("mass", mass, "kg")
     check_positive("g", g, "m/s^2")
     friction = check_finite("friction", friction)
     c = two_vehicle_energy_coefficients(track, cg_height, roll_inertia, mass, g)
     # k_Gyz = p u, with u the unknown (k_Gy or k_Gz); q = 1 when u also changes the lateral speed.
-    p, q = (impact_height / float(track), 1.0) if component == "y" else (1.0, 0.0)
+    p, q = (impact_height / np.asarray(track, dtype=float), 1.0) if component == "y" else (1.0, 0.0)
     dt, v = np.broadcast_arrays(dt, v)
     if variant == "rigid-pivot":
         x = -0.25 + np.sqrt(1.0 / 16.0 + c["k_a"] / dt**2)
@@ -162,8 +160,8 @@ def two_vehicle_critical_force(duration, lateral_speed, *, component, track, cg_
         "z": vertical force coefficient k_Gz = F_Tz/(m g) with F_Ty = 0.
     track, cg_height : float
         T and H_g [m].
-    impact_height : float
-        Height of the collision point H_p [m], > 0.
+    impact_height : float or array_like
+        Height of the collision point H_p [m], > 0 (broadcasts, e.g. a column of H_p values).
     roll_inertia : float
         I_xx about the CG [kg m²].
     mass : float

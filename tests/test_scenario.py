@@ -51,3 +51,21 @@ def test_durations_are_log_spaced_and_ordered():
     np.testing.assert_allclose(dt[[0, 5, 10]], [0.005, 0.05, 0.5])
     np.testing.assert_allclose(dt[1:] / dt[:-1], 10 ** 0.2)
     assert OUTSIDE_MODEL in Scenario(duration_max=50.0, lateral_speed=0.0).obstacle_curve().status
+
+
+def test_family_in_one_call_equals_one_call_per_member():
+    s = Scenario(n_durations=40)
+    speeds = np.array([10.0, 20.0, 40.0]) / 3.6
+    fam = s.obstacle_curve(lateral_speed=speeds[:, None])
+    for i, v in enumerate(speeds):
+        np.testing.assert_array_equal(fam.root[i], s.obstacle_curve(lateral_speed=v).root)
+    hg = s.coach.cg_height * np.array([0.8, 1.2])
+    fam = s.obstacle_curve(cg_height=hg[:, None])
+    for i, h in enumerate(hg):
+        np.testing.assert_array_equal(fam.status[i], s.obstacle_curve(cg_height=h).status)
+    for variant in ("printed", "energy-consistent", "rigid-pivot"):
+        hp = np.array([0.6, 1.0])
+        fam = s.two_vehicle_curve("y", impact_height=hp[:, None], variant=variant)
+        for i, h in enumerate(hp):
+            np.testing.assert_allclose(fam.root[i], s.two_vehicle_curve("y", impact_height=h, variant=variant).root,
+                                       rtol=1e-14)
