@@ -44,7 +44,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._validation import check_choice, check_nonnegative, check_positive, check_finite
+from ._validation import check_choice, check_nonnegative, check_positive
 from .critical_speed import STANDARD_GRAVITY
 from .domain import classify, larger_root
 from .geometry import pivot_radius
@@ -125,7 +125,7 @@ def two_vehicle_critical_force_solution(duration, lateral_speed, *, component, t
     check_positive("roll_inertia", roll_inertia, "kg m^2")
     check_positive("mass", mass, "kg")
     check_positive("g", g, "m/s^2")
-    friction = check_finite("friction", friction)
+    friction = check_nonnegative("friction", friction)
     c = two_vehicle_energy_coefficients(track, cg_height, roll_inertia, mass, g)
     # k_Gyz = p u, with u the unknown (k_Gy or k_Gz); q = 1 when u also changes the lateral speed.
     p, q = (impact_height / np.asarray(track, dtype=float), 1.0) if component == "y" else (1.0, 0.0)

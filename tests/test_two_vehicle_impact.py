@@ -182,7 +182,7 @@ def test_domain_classification():
 
 @pytest.mark.parametrize("override, name", [
     (dict(component="x"), "component"), (dict(variant="fixed"), "variant"),
-    (dict(impact_height=0.0), "impact_height"), (dict(friction=np.nan), "friction"),
+    (dict(impact_height=0.0), "impact_height"), (dict(friction=np.nan), "friction"), (dict(friction=-0.1), "friction"),
     (dict(track=-2.0), "track"), (dict(mass=0.0), "mass"),
 ])
 def test_bad_input_names_the_parameter(override, name):
