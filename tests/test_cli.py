@@ -1,0 +1,251 @@
+"""The ``rollover`` command line: --help, table/curves numbers (checked by hand algebra), bad values, report.
+
+Numbers are checked against formulas written out here, not against the package: eq (29) for CVS1/CVS2,
+eq (28) for CVS, the quadratic of eq (14) for the obstacle curve, the closed form of the rigid pivot.
+"""
+from __future__ import annotations
+
+import io
+import json
+import math
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from rollover.cli import main
+
+ROOT = Path(__file__).resolve().parent.parent
+M, T, HG, IXX, G = 10138.0, 1.9951, 1.083, 11529.0, 9.787  # Table 1
+
+
+def cvs_k1(k1, track=T, hg=HG, g=G):
+    """Eq (29): sqrt(2 g (k1+1) H_g (x²+1)(sqrt(x²+1) − 1)), x = T/(2 H_g) [m/s]."""
+    x2 = (track / (2 * hg)) ** 2
+    return math.sqrt(2 * g * (k1 + 1) * hg * (x2 + 1) * (math.sqrt(x2 + 1) - 1))
+
+
+def cvs_measured(m=M, track=T, hg=HG, ixx=IXX, g=G):
+    """Eq (28): sqrt(2 g I_D (sqrt(x²+1) − 1) / (m H_g)), I_D = I_xx + m (T²/4 + H_g²) [m/s]."""
+    i_d = ixx + m * (track**2 / 4 + hg**2)
+    return math.sqrt(2 * g * i_d * (math.sqrt((track / (2 * hg)) ** 2 + 1) - 1) / (m * hg))
+
+
+def run(*argv):
+    """main(argv) in-process: (status, stdout)."""
+    out = io.StringIO()
+    status = main(list(argv), out=out)
+    return status, out.getvalue()
+
+
+def run_module(*argv, timeout=60):
+    """``python -m rollover`` in a subprocess (the console script's code path)."""
+    env = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
+    return subprocess.run([sys.executable, "-m", "rollover", *argv], capture_output=True, text=True,
+                          timeout=timeout, cwd=ROOT, env=env)
+
+
+def test_hand_values():
+    assert round(cvs_k1(1 / 3) * 3.6, 2) == 15.60
+    assert round(cvs_k1(0.404) * 3.6, 2) == 16.01
+
+
+# ---- --help ---------------------------------------------------------------------------------------
+@pytest.mark.parametrize("command", [[], ["table"], ["curves"], ["report"], ["serve"]])
+def test_help_on_every_command(command, capsys):
+    status = main([*command, "--help"])
+    text = capsys.readouterr().out
+    assert status == 0
+    assert text.startswith("usage: rollover")
+    if command in (["table"], ["curves"], ["report"]):
+        for flag in ("--mass KG", "--track M", "--cg-height M", "--roll-inertia KGM2", "--k1", "--inertia-source",
+                     "--impact-height M", "--body-height M", "--trip-height M", "--g M/S2", "--vy0 KMH",
+                     "--friction", "--variant", "--preset NAME"):
+            assert flag in text, flag
+        assert "[500, 60000] kg" in text  # ranges come from Coach.param bounds
+        assert "[0, 60] km/h" in text     # Scenario.lateral_speed bounds, converted at the edge
+
+
+def test_help_through_python_m():
+    proc = run_module("--help")
+    assert proc.returncode == 0 and "table" in proc.stdout and "serve" in proc.stdout
+
+
+# ---- table ------------------------------------------------------------------------------------------
+def test_table_json_numbers():
+    status, out = run("table", "--json")
+    assert status == 0
+    doc = json.loads(out)
+    rows = {r["key"]: r for r in doc["rows"]}
+    assert rows["CVS1"]["speed_km_h"] == pytest.approx(cvs_k1(1 / 3) * 3.6, rel=1e-12)
+    assert rows["CVS2"]["speed_km_h"] == pytest.approx(cvs_k1(0.404) * 3.6, rel=1e-12)
+    assert rows["CVS"]["speed_m_s"] == pytest.approx(cvs_measured(), rel=1e-12)
+    assert round(rows["CVS1"]["speed_km_h"], 2) == 15.60
+    assert rows["CVS1"]["paper_km_h"] == 70.0311 and rows["CVS2"]["paper_km_h"] == 73.8491
+    assert rows["CVS1"]["paper_reproduction"] == pytest.approx(70.0311, abs=5e-5)
+    assert rows["CVS"]["paper_km_h"] is None
+    assert doc["parameters"]["vy0_km_h"] == pytest.approx(15.0) and doc["preset"] == "Paper coach (Table 1)"
+    assert doc["outcome"].startswith("stays upright")  # 15 km/h < CVS = 16.68 km/h
+    if "V2" in rows:  # the §3.2 row arrives with rollover.rollover_180, through the table
+        assert rows["V2"]["paper_km_h"] == 100.368
+
+
+def test_table_text():
+    status, out = run("table")
+    assert status == 0
+    assert "15.60" in out and "16.01" in out and "16.68" in out and "70.0311" in out and "73.8491" in out
+    assert "stays upright" in out
+
+
+def test_table_options_change_the_numbers():
+    status, out = run("table", "--json", "--track", "2.2", "--cg-height", "1.3", "--g", "9.81",
+                      "--mass", "12000", "--roll-inertia", "15000", "--vy0", "20")
+    assert status == 0
+    doc = json.loads(out)
+    rows = {r["key"]: r for r in doc["rows"]}
+    assert rows["CVS1"]["speed_m_s"] == pytest.approx(cvs_k1(1 / 3, 2.2, 1.3, 9.81), rel=1e-12)
+    assert rows["CVS"]["speed_m_s"] == pytest.approx(cvs_measured(12000, 2.2, 1.3, 15000, 9.81), rel=1e-12)
+    assert doc["parameters"]["lateral_speed_m_s"] == pytest.approx(20 / 3.6)  # km/h only at the edge
+
+
+def test_table_inertia_from_k1_and_fraction():
+    status, out = run("table", "--json", "--inertia-source", "k1", "--k1", "1/3")
+    rows = {r["key"]: r for r in json.loads(out)["rows"]}
+    assert status == 0 and rows["CVS"]["speed_m_s"] == pytest.approx(cvs_k1(1 / 3), rel=1e-12)
+
+
+def test_table_preset():
+    status, out = run("table", "--json", "--preset", "Paper coach, H_g +20 % (Fig 8)")
+    doc = json.loads(out)
+    assert status == 0 and doc["parameters"]["cg_height"] == 1.2996
+    rows = {r["key"]: r for r in doc["rows"]}
+    assert rows["CVS1"]["speed_m_s"] == pytest.approx(cvs_k1(1 / 3, hg=1.2996), rel=1e-12)
+
+
+# ---- curves -----------------------------------------------------------------------------------------
+def obstacle_root(dt, v, m=M, track=T, hg=HG, ixx=IXX, g=G):
+    """Larger root of eq (14) as a quadratic in k_G, written out by hand (NaN if complex)."""
+    s = track / (2 * hg)
+    txx = ixx + m * track**2 / 4
+    beta = txx / (m * hg**2)
+    gamma = 2 * txx / (m * g * hg) * (math.sqrt(s**2 + 1) - 1)
+    a = (1 + beta) * dt**2
+    b = -(s * dt**2 + 2 * beta * v * dt / g)
+    c = beta * v**2 / g**2 - gamma
+    disc = b * b - 4 * a * c
+    return (-b + math.sqrt(disc)) / (2 * a) if disc >= 0 else float("nan"), s
+
+
+def test_curves_obstacle_json():
+    dts = [0.005, 0.05, 0.5, 1.0]
+    status, out = run("curves", "--model", "obstacle", "--vy0", "10", "--dt", ",".join(map(str, dts)), "--json")
+    assert status == 0
+    doc = json.loads(out)
+    assert doc["durations_s"] == dts and doc["quantity"] == "k_G" and doc["vy0_km_h"] == pytest.approx(10)
+    for dt, k, status_code in zip(dts, doc["k"], doc["status"]):
+        root, s = obstacle_root(dt, 10 / 3.6)
+        if root > s:
+            assert status_code == 0 and k == pytest.approx(root, rel=1e-9)
+        else:
+            assert k is None and status_code == 2
+    assert doc["k"][0] > 10  # a 5 ms impact needs many times the weight
+
+
+def test_curves_obstacle_above_cvs_has_no_root_for_short_impacts():
+    status, out = run("curves", "--vy0", "30", "--dt", "0.01", "--json")
+    doc = json.loads(out)
+    assert status == 0 and doc["k"] == [None] and doc["status"] == [1]
+    assert "every impact rolls" in doc["reason"][0]
+
+
+def test_curves_rigid_pivot_closed_form():
+    status, out = run("curves", "--model", "two-vehicle-z", "--variant", "rigid-pivot", "--dt", "0.1", "--json")
+    assert status == 0
+    r1 = math.hypot(T / 2, HG)
+    i_d = IXX + M * r1**2
+    k_a = 2 * i_d * (r1 - HG) / (M * G * T**2)
+    x = -0.25 + math.sqrt(1 / 16 + k_a / 0.1**2)
+    assert json.loads(out)["k"][0] == pytest.approx(x + 0.5, rel=1e-12)
+    assert round(json.loads(out)["k"][0], 3) == 2.833
+
+
+def test_curves_text_default_grid():
+    status, out = run("curves", "--model", "two-vehicle-y")
+    assert status == 0
+    assert "k_Gy" in out and "variant printed" in out and len(out.strip().splitlines()) == 2 + 10
+
+
+# ---- bad values -------------------------------------------------------------------------------------
+BAD = [
+    (["table", "--mass", "1"], "--mass must lie in [500, 60000] kg"),
+    (["table", "--vy0", "70"], "--vy0 must lie in [0, 60] km/h"),
+    (["table", "--track", "-2"], "--track must lie in [0.8, 3.5] m"),
+    (["table", "--k1", "5"], "--k1 must lie in [0.05, 2]"),
+    (["table", "--g", "nan"], "--g"),
+    (["table", "--mass", "abc"], "--mass"),
+    (["table", "--body-height", "1.0"], "--body-height must be > --cg-height"),
+    (["table", "--cg-height", "0.4", "--trip-height", "0.45"], "--trip-height"),
+    (["curves", "--dt", "0,0.1"], "--dt"),
+    (["curves", "--model", "two-vehicle-y", "--impact-height", "0"], "--impact-height"),
+    (["curves", "--model", "nope"], "--model"),
+    (["curves", "--friction", "3"], "--friction must lie in [0, 1.5]"),
+    (["table", "--preset", "no such coach"], "--preset must be one of"),
+    (["report", "--n-dt", "2"], "--n-dt must lie in [10, 20000]"),
+]
+
+
+@pytest.mark.parametrize("argv, message", BAD, ids=[" ".join(a) for a, _ in BAD])
+def test_bad_values_exit_2_with_one_line(argv, message, capsys):
+    status = main(argv, out=io.StringIO())
+    err = capsys.readouterr().err
+    assert status == 2
+    assert message in err
+    assert err.count("\n") == 1 and "Traceback" not in err
+
+
+@pytest.mark.parametrize("argv", [["table", "--mass", "1e9"], ["curves", "--dt", "x"],
+                                  ["table", "--body-height", "0.9"]])
+def test_bad_values_through_python_m(argv):
+    proc = run_module(*argv)
+    assert proc.returncode == 2
+    assert proc.stdout == ""
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("rollover ") and "Traceback" not in proc.stderr
+
+
+def test_json_through_python_m():
+    proc = run_module("table", "--json")
+    assert proc.returncode == 0
+    rows = {r["key"]: r for r in json.loads(proc.stdout)["rows"]}
+    assert round(rows["CVS1"]["speed_km_h"], 2) == 15.60
+
+
+# ---- import weight ----------------------------------------------------------------------------------
+def test_import_rollover_does_not_load_panel_or_holoviews():
+    code = ("import sys, rollover, rollover.cli\n"
+            "heavy = sorted(m for m in sys.modules if m.split('.')[0] in ('panel', 'holoviews', 'bokeh'))\n"
+            "print(heavy)\n")
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60, cwd=ROOT, env=env)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.strip() == "[]"
+
+
+# ---- report -----------------------------------------------------------------------------------------
+def test_report_command_writes_a_file(tmp_path, capsys):
+    path = tmp_path / "report.html"
+    status = main(["report", "-o", str(path), "--vy0", "20", "--variant", "energy-consistent"])
+    assert status == 0 and path.exists()
+    text = path.read_text(encoding="utf-8")
+    assert text.startswith("<!DOCTYPE html>") and "15.60" in text and "energy-consistent" in text
+    assert path.stat().st_size <= 5e6
+    assert "wrote" in capsys.readouterr().err
+
+
+def test_report_unwritable_path_is_a_one_line_error(tmp_path, capsys):
+    status = main(["report", "-o", str(tmp_path / "missing-dir" / "r.html")])
+    err = capsys.readouterr().err
+    assert status == 2 and err.count("\n") == 1 and "--output" in err
