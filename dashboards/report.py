@@ -128,39 +128,33 @@ class _Figure:
         self.selector = selector
 
 
+_SECTIONS = {"obstacle_vy0": "s21", "obstacle_hg": "s21", "two_vehicle_y": "s22", "two_vehicle_z": "s22",
+             "two_vehicle_hp": "s22", "v2_vs_h": "s32", "motion": "s32"}
+_SELECTORS = {"obstacle_vy0": ("obstacle", None), "two_vehicle_y": ("two_vehicle", "y"),
+              "two_vehicle_z": ("two_vehicle", "z")}
+
+
 def _figures(scenario):
-    """The figure families as Bokeh models (from dashboards.figures when available)."""
+    """Every figure family of the dashboard as standalone Bokeh models (:mod:`dashboards.figures`)."""
     try:
         from dashboards import figures as shared
-    except ImportError:
-        shared = None
-    if shared is not None and hasattr(shared, "static_figures"):
-        return _from_shared(shared.static_figures(scenario))
-    return _own_figures(scenario)
-
-
-def _from_shared(static):
-    import holoviews as hv
-
-    items = static.items() if isinstance(static, dict) else enumerate(static)
+    except ImportError:  # the dashboard's figure module is not there yet
+        return _own_figures(scenario)
+    data = shared.figure_data(scenario)
+    static = shared.static_figures(scenario, data=data)
     out = []
-    for key, obj in items:
-        model = obj if _is_bokeh(obj) else hv.render(obj, backend="bokeh")
-        name = _ident(str(key))
-        title = getattr(obj, "label", "") or str(key)
-        out.append(_Figure(name, "figures", title, "", model))
+    for key in shared.FIGURE_KEYS:
+        if key == "critical_speed_table":  # the report has its own table, with the slip reproduction
+            continue
+        d = data.get(key, {})
+        notes = list(d.get("notes") or [])
+        if d.get("error"):
+            notes.insert(0, d["error"])
+        elif d.get("reason") and d["reason"] not in notes:
+            notes.insert(0, d["reason"])
+        out.append(_Figure(key, _SECTIONS.get(key, "figures"), d.get("title", key), " ".join(notes), static[key],
+                           selector=_SELECTORS.get(key) if not d.get("error") else None))
     return out
-
-
-def _is_bokeh(obj):
-    from bokeh.model import Model
-
-    return isinstance(obj, Model)
-
-
-def _ident(text):
-    out = "".join(ch if ch.isalnum() else "_" for ch in text)
-    return out if out[:1].isalpha() else "f_" + out
 
 
 _PALETTE = ("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b")
@@ -318,7 +312,7 @@ def _caption(text, notes):
 # ---- V_y0 selector (CustomJS over precomputed curves) ----------------------------------------------
 def _selector(scenario, figures):
     """Add a highlighted 'selected V_y0' curve to the V_y0-family figures and a slider that moves it."""
-    from bokeh.models import ColumnDataSource, CustomJS, Div, Slider
+    from bokeh.models import ColumnDataSource, CustomJS, Div, HoverTool, Slider
 
     targets = [f for f in figures if f.selector is not None]
     if not targets:
@@ -340,9 +334,12 @@ def _selector(scenario, figures):
         table = ColumnDataSource(data, name=f"{f.name}_selector_table")
         start = int(np.argmin(np.abs(speeds - to_kmh(scenario.lateral_speed))))
         shown = ColumnDataSource(dict(dt=dt, k=data[f"v{start}"].astype(float),
-                                      label=[f"selected V_y0 = {speeds[start]:g} km/h"] * len(dt)))
-        f.model.line("dt", "k", source=shown, color="#e377c2", line_width=3, line_dash="dotdash",
-                     legend_label="selected V_y0 (slider above the plots)")
+                                      label=[f"selected V_y0 = {speeds[start]:g} km/h"] * len(dt)),
+                                 name=f"{f.name}:selected")
+        r = f.model.line("dt", "k", source=shown, color="#e377c2", line_width=3, line_dash="dotdash",
+                         name="selected V_y0", legend_label="selected V_y0 (slider above the plots)")
+        f.model.add_tools(HoverTool(renderers=[r], tooltips=[("curve", "@label"), ("Δt [s]", "@dt{0.0000}"),
+                                                             ("k [-]", "@k{0.000}")]))
         sources.append((table, shown))
     rows = {r["key"]: r["speed_km_h"] for r in scenario.critical_speed_table()}
     start_v = float(speeds[int(np.argmin(np.abs(speeds - to_kmh(scenario.lateral_speed))))])
@@ -404,14 +401,14 @@ th, td { border: 1px solid var(--line); padding: .35rem .55rem; text-align: left
 th { background: var(--bg-alt); }
 td.num { text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }
 .muted { color: var(--muted); font-size: .9rem; }
-.grid { display: grid; grid-template-columns: repeat(auto-fit, minmax(520px, 1fr)); gap: 1.2rem; }
+.grid { display: grid; grid-template-columns: minmax(0, 1fr); gap: 1.2rem; }
 figure { margin: 0; border: 1px solid var(--line); border-radius: 6px; padding: .5rem; min-width: 0; }
 figcaption { color: var(--muted); font-size: .85rem; margin-top: .3rem; }
 .selector { background: var(--bg-alt); border: 1px solid var(--line); border-radius: 6px; padding: .6rem 1rem;
             display: flex; flex-wrap: wrap; gap: 1.5rem; align-items: center; }
 .finding { border-left: 4px solid #c0392b; padding: .2rem .8rem; margin: .8rem 0; background: #fdf6f5; }
 .finding h3 { margin: .2rem 0; font-size: 1rem; }
-.finding dl { display: grid; grid-template-columns: 9rem 1fr; margin: .2rem 0; gap: .1rem .5rem; }
+.finding dl { display: grid; grid-template-columns: 11rem 1fr; margin: .2rem 0; gap: .1rem .5rem; }
 .finding dt { font-weight: 600; color: var(--muted); }
 .finding dd { margin: 0; }
 pre { background: var(--bg-alt); border: 1px solid var(--line); padding: .8rem; overflow: auto; font-size: .82rem; }
@@ -474,6 +471,7 @@ def report_html(scenario, *, title=None, preset=None):
     str
         One HTML document with every script and style inline; it makes no network request.
     """
+    from bokeh.document import Document
     from bokeh.embed import components
     from bokeh.embed.bundle import bundle_for_objs_and_resources
     from bokeh.resources import INLINE
@@ -492,6 +490,10 @@ def report_html(scenario, *, title=None, preset=None):
     models = {f.name: f.model for f in figures}
     if slider is not None:
         models.update(vy0_slider=slider, vy0_outcome=outcome)
+    doc = Document()
+    with doc.models.freeze():  # one model-graph recompute instead of one per root
+        for model in models.values():
+            doc.add_root(model)
     script, divs = components(models)
     bokeh_js, bokeh_css = bundle_for_objs_and_resources(list(models.values()), INLINE)
     record = run_record(scenario, preset_name)

@@ -1,0 +1,222 @@
+"""The standalone HTML report: self-contained, offline in a real browser, right numbers, escaped text.
+
+The browser tests load the file written by ``rollover report`` from ``file://`` in Debian's Chromium
+with every non-file request aborted (and counted: there must be none), and check that the page logs
+no error, draws every plot on a canvas, shows the critical-speed table with the numbers of eqs (28)
+and (29) worked out by hand below, and that the V_y0 selector (CustomJS, no Python) works.
+"""
+from __future__ import annotations
+
+import html
+import math
+import re
+import time
+
+import numpy as np
+import pytest
+
+from dashboards.report import report_html, write_report
+from rollover import Coach, Scenario
+from rollover.cli import main
+
+M, T, HG, IXX, G = 10138.0, 1.9951, 1.083, 11529.0, 9.787  # Table 1
+
+EVIL_TITLE = '</title><script>window.__pwned = 1; alert("t")</script><b>T</b>'
+EVIL_PRESET = '<img src=x onerror="window.__pwned=2; alert(1)">"\'&{{ 7*7 }}'
+EVIL_SOURCE = '<script>window.__pwned = 3</script>'
+
+
+def cvs_k1_kmh(k1):
+    x2 = (T / (2 * HG)) ** 2
+    return 3.6 * math.sqrt(2 * G * (k1 + 1) * HG * (x2 + 1) * (math.sqrt(x2 + 1) - 1))
+
+
+def cvs_measured_kmh():
+    i_d = IXX + M * (T**2 / 4 + HG**2)
+    return 3.6 * math.sqrt(2 * G * i_d * (math.sqrt((T / (2 * HG)) ** 2 + 1) - 1) / (M * HG))
+
+
+def obstacle_root(dt, v):
+    """Larger root of eq (14) for Table 1, by hand."""
+    s = T / (2 * HG)
+    txx = IXX + M * T**2 / 4
+    beta = txx / (M * HG**2)
+    gamma = 2 * txx / (M * G * HG) * (math.sqrt(s**2 + 1) - 1)
+    a, b, c = (1 + beta) * dt**2, -(s * dt**2 + 2 * beta * v * dt / G), beta * v**2 / G**2 - gamma
+    disc = b * b - 4 * a * c
+    root = (-b + math.sqrt(disc)) / (2 * a) if disc >= 0 else math.nan
+    return root if root > s else math.nan
+
+
+@pytest.fixture(scope="module")
+def report_file(tmp_path_factory):
+    """The default report, written by the command line."""
+    path = tmp_path_factory.mktemp("report") / "report.html"
+    assert main(["report", "-o", str(path)]) == 0
+    return path
+
+
+# ---- without a browser --------------------------------------------------------------------------
+def test_hand_values():
+    assert f"{cvs_k1_kmh(1 / 3):.2f}" == "15.60" and f"{cvs_k1_kmh(0.404):.2f}" == "16.01"
+    assert f"{cvs_measured_kmh():.2f}" == "16.68"
+
+
+def test_report_is_self_contained(report_file):
+    text = report_file.read_text(encoding="utf-8")
+    assert text.startswith("<!DOCTYPE html>")
+    assert report_file.stat().st_size <= 5e6, "target: the default report is at most 5 MB"
+    # nothing that makes the browser fetch: no external script/style/img/font references
+    assert not re.search(r"<script[^>]+\bsrc\s*=", text, re.I)
+    markup = re.sub(r"<script\b[^>]*>.*?</script>", "", text, flags=re.S | re.I)  # BokehJS holds such strings
+    assert not re.search(r"<link\b", markup, re.I)
+    assert not re.search(r"<(img|iframe|embed|object|source|audio|video)\b", markup, re.I)
+    assert "@import" not in markup
+    assert not re.search(r"url\(\s*['\"]?(https?:)?//", markup)
+
+
+def test_report_sections_and_numbers(report_file):
+    text = report_file.read_text(encoding="utf-8")
+    for anchor in ("inputs", "speeds", "figures", "paper-check", "run-record"):
+        assert f'id="{anchor}"' in text
+    for number in (f"{cvs_k1_kmh(1 / 3):.2f}", f"{cvs_k1_kmh(0.404):.2f}", f"{cvs_measured_kmh():.2f}",
+                   "70.0311", "73.8491"):
+        assert number in text
+    assert "Wu, Wang &amp; Chen (2024), Table 1" in text  # the preset's source
+    assert "Mass m [kg]" in text and "CG height H_g [m]" in text  # inputs with units
+    assert '"version": "0.1.0"' in text  # run record
+
+
+def test_export_time_and_size():
+    scenario = Scenario()
+    report_html(scenario)  # warm imports
+    start = time.perf_counter()
+    text = report_html(scenario)
+    elapsed = time.perf_counter() - start
+    size = len(text.encode("utf-8"))
+    print(f"default report: {elapsed:.2f} s, {size / 1e6:.2f} MB")
+    assert size <= 5e6
+    assert elapsed <= 3.0, "target: export in at most 3 s"
+
+
+def test_user_text_is_escaped(tmp_path):
+    coach = Coach.paper(name=EVIL_PRESET, source=EVIL_SOURCE)
+    path = write_report(Scenario(coach=coach), tmp_path / "evil.html", title=EVIL_TITLE, preset=EVIL_PRESET)
+    text = path.read_text(encoding="utf-8")
+    for raw in (EVIL_TITLE, EVIL_PRESET, EVIL_SOURCE, "<script>window.__pwned", "<img src=x"):
+        assert raw not in text
+    assert html.escape(EVIL_TITLE) in text
+    assert html.escape(EVIL_PRESET) in text
+    assert html.escape(EVIL_SOURCE) in text
+
+
+def test_variant_and_options_reach_the_report():
+    text = report_html(Scenario(variant="energy-consistent", lateral_speed=20 / 3.6))
+    assert "energy-consistent" in text and "dimensionally inconsistent; its lateral" not in text
+    assert "rolls" in text  # 20 km/h is above CVS
+
+
+# ---- in Chromium, offline ------------------------------------------------------------------------
+_CANVAS_JS = """() => {
+  const count = (root) => {
+    let n = 0;
+    for (const el of root.querySelectorAll('*')) {
+      if (el.tagName === 'CANVAS' && el.width > 0 && el.height > 0) n++;
+      if (el.shadowRoot) n += count(el.shadowRoot);
+    }
+    return n;
+  };
+  return Array.from(document.querySelectorAll('figure[data-figure]')).map(f => [f.dataset.figure, count(f)]);
+}"""
+
+
+def _open(browser, path):
+    """Open ``path`` with all network blocked; return (page, aborted requests, console errors)."""
+    page = browser.new_page(viewport={"width": 1400, "height": 1000})
+    aborted, errors = [], []
+
+    def route(r):
+        if r.request.url.startswith("file://"):
+            r.continue_()
+        else:
+            aborted.append(r.request.url)
+            r.abort()
+
+    page.route("**/*", route)
+    page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
+    page.on("pageerror", lambda e: errors.append(str(e)))
+    page.on("dialog", lambda d: (errors.append(f"dialog: {d.message}"), d.dismiss()))
+    page.goto(path.as_uri())
+    page.wait_for_function("() => window.Bokeh && Bokeh.documents.length > 0 && Bokeh.index && "
+                           "Object.keys(Bokeh.index).length > 0", timeout=30000)
+    page.wait_for_timeout(500)
+    return page, aborted, errors
+
+
+@pytest.mark.browser
+def test_report_in_browser_offline(browser, report_file, artifacts_dir):
+    page, aborted, errors = _open(browser, report_file)
+    try:
+        figures = page.evaluate(_CANVAS_JS)
+        assert len(figures) >= 5, figures  # the five k–Δt families at least (+ §3.2 when available)
+        for name, n in figures:
+            assert n > 0, f"figure {name} has no canvas"
+        expected = {"obstacle_vy0", "obstacle_hg", "two_vehicle_y", "two_vehicle_z", "two_vehicle_hp"}
+        assert expected <= {name for name, _ in figures}
+        cells = page.evaluate("""() => Object.fromEntries(Array.from(
+            document.querySelectorAll('#critical-speeds tbody tr')).map(
+            tr => [tr.dataset.key, Array.from(tr.cells).map(td => td.textContent.trim())]))""")
+        assert cells["CVS1"][2] == f"{cvs_k1_kmh(1 / 3):.2f}" == "15.60"
+        assert cells["CVS2"][2] == f"{cvs_k1_kmh(0.404):.2f}" == "16.01"
+        assert cells["CVS"][2] == f"{cvs_measured_kmh():.2f}"
+        assert cells["CVS1"][3] == f"{cvs_k1_kmh(1 / 3) / 3.6:.3f}"
+        assert cells["CVS1"][4] == "70.0311" and cells["CVS2"][4] == "73.8491"
+        page.screenshot(path=str(artifacts_dir / "report.png"), full_page=True)
+        assert errors == []
+        assert aborted == [], f"the report requested {len(aborted)} non-file URLs: {aborted[:5]}"
+    finally:
+        page.close()
+
+
+@pytest.mark.browser
+def test_report_vy0_selector_in_browser(browser, report_file):
+    page, aborted, errors = _open(browser, report_file)
+    try:
+        set_vy0 = """(v) => { Bokeh.documents[0].get_model_by_name('vy0_slider').value = v; }"""
+        outcome_has = """(s) => Bokeh.documents[0].get_model_by_name('vy0_outcome').text.includes(s)"""
+        page.evaluate(set_vy0, 8)
+        page.wait_for_function(outcome_has, arg="At V_y0 = 8 km/h", timeout=10000)  # CustomJS runs async
+        result = page.evaluate("""() => {
+            const doc = Bokeh.documents[0];
+            const shown = doc.get_model_by_name('obstacle_vy0:selected');
+            return {outcome: doc.get_model_by_name('vy0_outcome').text,
+                    dt: Array.from(shown.data.dt), k: Array.from(shown.data.k, x => (x === null || isNaN(x)) ? null : x)};
+        }""")
+        assert "At V_y0 = 8 km/h" in result["outcome"] and "stays upright" in result["outcome"]
+        for dt, k in list(zip(result["dt"], result["k"]))[::20]:
+            expected = obstacle_root(dt, 8 / 3.6)
+            if math.isnan(expected):
+                assert k is None
+            else:
+                assert k == pytest.approx(expected, rel=1e-5)  # float32 in the page
+        page.evaluate(set_vy0, 40)
+        page.wait_for_function(outcome_has, arg="At V_y0 = 40 km/h", timeout=10000)
+        text = page.evaluate("() => Bokeh.documents[0].get_model_by_name('vy0_outcome').text")
+        assert "At V_y0 = 40 km/h" in text and "rolls" in text
+        assert errors == [] and aborted == []
+    finally:
+        page.close()
+
+
+@pytest.mark.browser
+def test_malicious_text_does_not_run_in_browser(browser, tmp_path):
+    coach = Coach.paper(name=EVIL_PRESET, source=EVIL_SOURCE)
+    path = write_report(Scenario(coach=coach), tmp_path / "evil.html", title=EVIL_TITLE, preset=EVIL_PRESET)
+    page, aborted, errors = _open(browser, path)
+    try:
+        assert page.evaluate("() => window.__pwned === undefined")
+        assert page.title() == EVIL_TITLE
+        assert page.inner_text("#preset-name") == EVIL_PRESET
+        assert errors == [] and aborted == []
+    finally:
+        page.close()
