@@ -45,7 +45,7 @@ from rollover.geometry import static_stability_factor
 
 __all__ = [
     "FIGURE_KEYS", "CURVE_KEYS", "DATA_FUNCTIONS", "figure_data", "static_figures",
-    "obstacle_vy0_data", "obstacle_hg_data", "two_vehicle_data", "two_vehicle_hp_data",
+    "obstacle_vy0_data", "obstacle_hg_data", "two_vehicle_data", "two_vehicle_hp_data", "variant_note",
     "v2_vs_h_data", "motion_data", "critical_speed_data", "status_bands", "curve_notes",
     "CurveFigure", "V2Figure", "MotionFigure", "build_figure", "table_html", "model_180",
     "BAND_STYLE", "FAMILY_COLORS", "CURRENT_COLOR",
@@ -142,16 +142,36 @@ def _curve(key, label, solution, color, *, dash="solid", width=2.0, current=Fals
                 current=current, group=group)
 
 
-def _family(title, y_label, dt, curves, highlight, lines=(), notes=(), x_label="collision duration Δt [s]"):
+def _coincidence_note(dt, curves):
+    """A note when the V_y0 family curves lie on top of each other (they would hide under the current one)."""
+    family = [c for c in curves if c["key"].startswith("vy0_")]
+    if len(family) < 2:
+        return None
+    k = np.array([c["k"] for c in family])
+    ok = np.all(np.isfinite(k), axis=0)
+    if not ok.any():
+        return None
+    spread = float(np.max((k[:, ok].max(axis=0) - k[:, ok].min(axis=0)) / np.abs(k[:, ok]).min(axis=0)))
+    if spread < 0.01:
+        return (f"The {len(family)} V_y0 family curves coincide to within {spread * 100:.2g} % where they exist "
+                f"(they lie under the current curve): V_y0 has almost no effect here.")
+    return None
+
+
+def _family(title, y_label, dt, curves, highlight, lines=(), notes=(), x_label="collision duration Δt [s]",
+            variant_note=None):
     current = next(c for c in curves if c["key"] == highlight)
-    all_notes = list(notes)
+    all_notes = ([variant_note] if variant_note else []) + list(notes)
+    same = _coincidence_note(dt, curves)
+    if same:
+        all_notes.append(same)
     for c in curves:
         n = curve_notes(c["label"], dt, c["status"])
         if n:
             all_notes.append(n)
     return dict(title=title, x_label=x_label, y_label=y_label, dt=np.asarray(dt, dtype=float),
                 curves=list(curves), highlight=highlight, lines=list(lines),
-                bands=status_bands(dt, current["status"]), notes=all_notes)
+                bands=status_bands(dt, current["status"]), notes=all_notes, variant_note=variant_note)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -208,16 +228,17 @@ def obstacle_hg_data(scenario):
                    "critical force k_G = F_Tf/(m g) [-]", dt, curves, "current", lines)
 
 
-def _variant_notes(scenario):
+def variant_note(scenario):
+    """The note on the scenario's §2.2 variant (for "printed": why eq (24) is dimensionally inconsistent)."""
     if scenario.variant == "printed":
         from rollover.two_vehicle_impact import two_vehicle_energy_coefficients
         c = scenario.coach
         coef = two_vehicle_energy_coefficients(c.track, c.cg_height, c.effective_roll_inertia, c.mass, c.g)
-        return [PRINTED_EQ24_NOTE.format(ratio=coef["printed_lateral"] / coef["lam"])]
+        return PRINTED_EQ24_NOTE.format(ratio=coef["printed_lateral"] / coef["lam"])
     if scenario.variant == "rigid-pivot":
-        return [RIGID_PIVOT_NOTE]
-    return ["Energy-consistent: the paper's balance ½ I_D ω₁² + ½ m V_z1² + ½ m V_y1² = m g (R₁ − H_g − z₁) "
-            "with the factor I_D²/I_E that eq (22) drops restored."]
+        return RIGID_PIVOT_NOTE
+    return ("Energy-consistent: the paper's balance ½ I_D ω₁² + ½ m V_z1² + ½ m V_y1² = m g (R₁ − H_g − z₁) "
+            "with the factor I_D²/I_E that eq (22) drops restored.")
 
 
 def two_vehicle_data(scenario, component):
@@ -238,7 +259,7 @@ def two_vehicle_data(scenario, component):
     force = "F_Ty" if component == "y" else "F_Tz"
     return _family(f"§2.2 two vehicles: critical {sym} ({other} = 0) vs Δt, V_y0 family ({figs}), "
                    f"{scenario.variant}", f"critical force {sym} = {force}/(m g) [-]", dt, curves, "current",
-                   notes=_variant_notes(scenario))
+                   variant_note=variant_note(scenario))
 
 
 def two_vehicle_hp_data(scenario):
@@ -259,9 +280,10 @@ def two_vehicle_hp_data(scenario):
             curves.append(_curve(key, f"k_G{comp}, {name}", sol, color, dash=dash,
                                  width=3.0 if current else 1.6, current=current, group=tag))
     notes = ["k_Gz (dashed) does not depend on H_p: the vertical force acts at the lever arm T whatever "
-             "the height of the contact."] + _variant_notes(scenario)
+             "the height of the contact."]
     return _family(f"§2.2 two vehicles: H_p family at V_y0 = {v_now:.1f} km/h (Figs 18–20), {scenario.variant}",
-                   "critical force k_Gy (solid), k_Gz (dashed) [-]", dt, curves, "current", notes=notes)
+                   "critical force k_Gy (solid), k_Gz (dashed) [-]", dt, curves, "current", notes=notes,
+                   variant_note=variant_note(scenario))
 
 
 def model_180():
@@ -269,6 +291,8 @@ def model_180():
     try:
         from rollover import rollover_180
     except ImportError:
+        return None
+    if not hasattr(rollover_180, "critical_velocity_180"):  # a partial build
         return None
     return rollover_180
 
@@ -513,20 +537,20 @@ class CurveFigure:
             r = fig.vstrip(x0="x0", x1="x1", source=src, fill_color=style["color"], fill_alpha=style["alpha"],
                            line_alpha=0)
             self.sources[f"band_{st}"] = src
-            self._items[f"band_{st}"] = models.LegendItem(label=style["label"], renderers=[r])
+            self._items[f"band_{st}"] = models.LegendItem(label=_value(style["label"]), renderers=[r])
         # rollover region above the highlighted curve
         top = 1e6 if log_y else 1e3
         hl = next(c for c in data["curves"] if c["key"] == data["highlight"])
         src = models.ColumnDataSource(dict(dt=dt, k=hl["k"], top=np.full(dt.size, top)), name=f"{key}:rollover")
         r = fig.varea(x="dt", y1="k", y2="top", source=src, fill_color=ROLLOVER_FILL, fill_alpha=0.10)
         self.sources["rollover"] = src
-        self._items["rollover"] = models.LegendItem(label="rollover (above the current curve)", renderers=[r])
+        self._items["rollover"] = models.LegendItem(label=_value("rollover (above the current curve)"), renderers=[r])
         for line in data["lines"]:
             src = models.ColumnDataSource(dict(dt=[dt[0], dt[-1]], k=[line["y"], line["y"]]), name=f"{key}:line_{line['key']}")
             r = fig.line("dt", "k", source=src, line_color=line["color"], line_dash=line["dash"], line_width=1.5,
                          name=line["label"])
             self.sources[f"line_{line['key']}"] = src
-            self._items[f"line_{line['key']}"] = models.LegendItem(label=line["label"], renderers=[r])
+            self._items[f"line_{line['key']}"] = models.LegendItem(label=_value(line["label"]), renderers=[r])
             curve_renderers.append(r)
         self._curve_renderers = {}
         for c in data["curves"]:
@@ -536,7 +560,7 @@ class CurveFigure:
             self.sources[c["key"]] = src
             self._curve_renderers[c["key"]] = r
             curve_renderers.append(r)
-            self._items[c["key"]] = models.LegendItem(label=c["label"], renderers=[r])
+            self._items[c["key"]] = models.LegendItem(label=_value(c["label"]), renderers=[r])
         order = [c["key"] for c in data["curves"]] + [f"line_{ln['key']}" for ln in data["lines"]] + \
             ["rollover"] + [f"band_{st}" for st in BAND_STYLE]
         items = [self._items[k] for k in order]
@@ -581,7 +605,7 @@ class CurveFigure:
                 self._set(src, k=c["k"])
             item, r = self._items[c["key"]], self._curve_renderers[c["key"]]
             if _label(item) != c["label"]:
-                item.label = c["label"]
+                item.label = _value(c["label"])
                 r.name = c["label"]
         hl = next(c for c in data["curves"] if c["key"] == data["highlight"])
         top = 1e6 if self.log_y else 1e3
@@ -595,7 +619,7 @@ class CurveFigure:
                       k=np.array([line["y"], line["y"]], dtype=float))
             item = self._items[f"line_{line['key']}"]
             if _label(item) != line["label"]:
-                item.label = line["label"]
+                item.label = _value(line["label"])
         for st in BAND_STYLE:
             bands = [b for b in data["bands"] if b["status"] == st]
             self._set(self.sources[f"band_{st}"], x0=np.array([b["x0"] for b in bands], dtype=float),
@@ -603,6 +627,11 @@ class CurveFigure:
             item = self._items[f"band_{st}"]
             if item.visible != bool(bands):
                 item.visible = bool(bands)
+
+
+def _value(text):
+    from bokeh.core.properties import value
+    return value(text)
 
 
 def _label(item):
@@ -632,23 +661,23 @@ class V2Figure:
         rb = fig.vstrip(x0="x0", x1="x1", source=src, fill_color=BAND_STYLE[OUTSIDE_MODEL]["color"],
                         fill_alpha=0.22, line_alpha=0)
         self.sources["bands"] = src
-        self._items["bands"] = models.LegendItem(label="no 180° rollover possible", renderers=[rb])
+        self._items["bands"] = models.LegendItem(label=_value("no 180° rollover possible"), renderers=[rb])
         src = models.ColumnDataSource(dict(h=[], v2=[]), name="v2_vs_h:curve")
         rc = fig.line("h", "v2", source=src, line_color=CURRENT_COLOR, line_width=2.5, name="V2(H)")
         self.sources["curve"] = src
-        self._items["curve"] = models.LegendItem(label="V2 (ours, eqs 32–46 corrected)", renderers=[rc])
+        self._items["curve"] = models.LegendItem(label=_value("V2 (ours, eqs 32–46 corrected)"), renderers=[rc])
         renderers = [rc]
         for key in ("cvs", "paper", "vy0"):
             line = next(ln for ln in data["lines"] if ln["key"] == key)
             s = models.ColumnDataSource(dict(h=[], v2=[]), name=f"v2_vs_h:line_{key}")
             r = fig.line("h", "v2", source=s, line_color=line["color"], line_dash=line["dash"], line_width=1.5)
             self.sources[f"line_{key}"] = s
-            self._items[f"line_{key}"] = models.LegendItem(label=line["label"], renderers=[r])
+            self._items[f"line_{key}"] = models.LegendItem(label=_value(line["label"]), renderers=[r])
             renderers.append(r)
         src = models.ColumnDataSource(dict(h=[], v2=[]), name="v2_vs_h:current")
         rp = fig.scatter("h", "v2", source=src, size=10, color=ROLLOVER_FILL, name="current H")
         self.sources["current"] = src
-        self._items["current"] = models.LegendItem(label="current H", renderers=[rp])
+        self._items["current"] = models.LegendItem(label=_value("current H"), renderers=[rp])
         renderers.append(rp)
         fig.x_range.renderers = renderers
         fig.y_range.renderers = renderers
@@ -674,7 +703,7 @@ class V2Figure:
             CurveFigure._set(self.sources[f"line_{line['key']}"], h=ends, v2=np.array([line["y"]] * 2, dtype=float))
             item = self._items[f"line_{line['key']}"]
             if _label(item) != line["label"]:
-                item.label = line["label"]
+                item.label = _value(line["label"])
         cur = data["current_v2_kmh"]
         CurveFigure._set(self.sources["current"], h=np.array([data["current_h"]] if np.isfinite(cur) else []),
                          v2=np.array([cur] if np.isfinite(cur) else []))

@@ -1,0 +1,560 @@
+"""The Panel dashboard: :class:`RolloverDashboard`, served by ``panel serve app.py``.
+
+It holds a :class:`rollover.Scenario` (with its :class:`rollover.Coach`) and views of it; it holds
+no physics. The figures are plain Bokeh (:mod:`dashboards.figures`) whose ColumnDataSources are
+updated in place, only the columns that changed, in one batch per change (``pn.io.hold``), so an
+update costs little more than a trivial Panel app and the user's zoom and pan survive it.
+
+Sliders send their ``value`` while dragging; Panel coalesces the browser's events (it processes
+the latest value after a 50 ms debounce, never a backlog), so curves follow the handle. The §3.2
+views (V2 against H, the motion) and the paper check are computed only while their tab is shown,
+after the visible plots have been sent.
+
+>>> d = create_dashboard()
+>>> d.scenario.lateral_speed = 30 / 3.6
+>>> d.figures["obstacle_vy0"].sources["current"].data["k"].shape
+(400,)
+"""
+from __future__ import annotations
+
+import html
+import inspect
+import io
+from contextlib import contextmanager
+from pathlib import Path
+
+import numpy as np
+import panel as pn
+import param
+
+from rollover import Coach, Scenario, from_kmh, presets, to_kmh
+from rollover.two_vehicle_impact import VARIANTS
+
+from . import figures as F
+from .sections import EQUATIONS, control_notes, paper_check_html
+
+__all__ = ["RolloverDashboard", "create_dashboard", "SLIDERS", "TAB_NAMES"]
+
+ASSETS = Path(__file__).resolve().parent.parent / "assets"
+CSS = (ASSETS / "dashboard.css").read_text(encoding="utf-8") if (ASSETS / "dashboard.css").exists() else ""
+
+#: The sliders: key -> (owner, parameter, label with unit, start, end, step, format). V_y0 is shown
+#: in km/h and stored in m/s (converted at the edge with rollover.to_kmh/from_kmh).
+SLIDERS = {
+    "mass": ("coach", "mass", "Mass m [kg]", 1000.0, 30000.0, 1.0, "0,0"),
+    "track": ("coach", "track", "Track T [m]", 1.0, 3.5, 0.0001, "0.0000"),
+    "cg_height": ("coach", "cg_height", "CG height H_g [m]", 0.3, 3.0, 0.001, "0.000"),
+    "impact_height": ("coach", "impact_height", "Impact height H_p [m]", 0.0, 5.0, 0.01, "0.00"),
+    "lateral_speed": ("scenario", "lateral_speed", "Lateral speed V_y0 [km/h]", 0.0, 60.0, 0.1, "0.0"),
+    "k1": ("coach", "k1", "Inertia coefficient k₁ [-]", 0.05, 2.0, 0.001, "0.000"),
+    "body_height": ("coach", "body_height", "Body height H [m]", 0.5, 5.0, 0.01, "0.00"),
+    "trip_height": ("coach", "trip_height", "Trip (curb) height [m]", 0.0, 0.5, 0.005, "0.000"),
+    "roll_inertia": ("coach", "roll_inertia", "Measured I_xx [kg m²]", 1000.0, 100000.0, 1.0, "0,0"),
+    "friction": ("scenario", "friction", "Ground friction k_f [-]", 0.0, 1.5, 0.01, "0.00"),
+}
+#: Tabs of the main area; the ones in LAZY_TABS are computed only while shown.
+TAB_NAMES = ("§2.1 Obstacle impact", "§2.2 Two-vehicle impact", "§3.2 Motion and V2", "Paper check", "Equations")
+LAZY_TABS = {2: "s32", 3: "paper"}
+INERTIA_OPTIONS = {"measured I_xx": "measured", "I_xx from k₁": "k1"}
+COACH_PARAMS = ("mass", "track", "cg_height", "roll_inertia", "k1", "inertia_source", "impact_height",
+                "body_height", "trip_height", "g", "source", "assumptions")
+SCENARIO_PARAMS = ("lateral_speed", "friction", "variant", "duration_min", "duration_max", "n_durations")
+
+
+def _in_server():
+    doc = pn.state.curdoc
+    return doc is not None and doc.session_context is not None
+
+
+def _notes_html(notes, error=None):
+    parts = []
+    if error:
+        parts.append(f'<div class="rv-error">{html.escape(error)}</div>')
+    if notes:
+        parts.append('<ul class="rv-notes">' + "".join(f"<li>{html.escape(n)}</li>" for n in notes) + "</ul>")
+    return "".join(parts)
+
+
+class RolloverDashboard(pn.viewable.Viewer):
+    """The dashboard: controls for a :class:`~rollover.Scenario` and in-place views of its models.
+
+    Parameters
+    ----------
+    scenario : rollover.Scenario, optional
+        The state to show and edit (a fresh paper-coach scenario by default).
+    output_backend : {"canvas", "webgl", "svg"}
+        Bokeh output backend of the figures ("canvas": measured faster than WebGL in headless
+        Chromium without a GPU, see benchmarks/bench_dashboard_latency.py).
+    log_x : bool
+        Log Δt axis (rebuilds the figures when toggled).
+
+    Attributes
+    ----------
+    widgets : dict
+        Every control by key (the keys of :data:`SLIDERS`, plus "preset", "reset", "inertia_source",
+        "variant", "duration_min", "duration_max", "log_x", "player").
+    figures : dict
+        The figure objects by :data:`dashboards.figures.FIGURE_KEYS` key (``.figure``, ``.sources``).
+    """
+
+    scenario = param.ClassSelector(class_=Scenario, default=None, doc="The scenario shown and edited.")
+    preset = param.Selector(default=presets.PAPER_PRESET, objects=presets.preset_names(), label="Vehicle preset")
+    output_backend = param.Selector(default="canvas", objects=["canvas", "webgl", "svg"])
+    log_x = param.Boolean(default=True, label="log Δt axis")
+
+    def __init__(self, **params):
+        if params.get("scenario") is None:
+            params["scenario"] = Scenario()
+        super().__init__(**params)
+        self._suspend = 0
+        self._pending = False
+        self._lazy_stale = {name: True for name in LAZY_TABS.values()}
+        self._lazy_scheduled = False
+        self._syncing = False
+        self._errors = {}
+        self.widgets = {}
+        self.figures = {}
+        self.panes = {}
+        self._build_widgets()
+        self._build_views()
+        self._layout = self._build_layout()
+        self.scenario.param.watch(self._on_model_change, list(SCENARIO_PARAMS))
+        self.scenario.param.watch(self._on_coach_replaced, "coach")
+        self._watch_coach(self.scenario.coach)
+        self.param.watch(self._on_log_x, "log_x")
+        self.param.watch(self._on_preset, "preset")
+        self.refresh(lazy=True)
+
+    # ---- public -----------------------------------------------------------------------------
+    @property
+    def coach(self) -> Coach:
+        return self.scenario.coach
+
+    def __panel__(self):
+        return self._layout
+
+    def refresh(self, lazy=False):
+        """Recompute and push every visible view (and, with ``lazy=True``, the tab-gated ones too)."""
+        if self._suspend:
+            self._pending = True
+            return
+        self._pending = False
+        with pn.io.hold():
+            self._update_check()
+            for key in F.CURVE_KEYS:
+                self._update_curve(key)
+            self._update_table()
+            self._update_control_notes()
+            for name in self._lazy_stale:
+                self._lazy_stale[name] = True
+            if lazy:
+                for name in LAZY_TABS.values():
+                    self._update_lazy(name)
+        if not lazy:
+            self._schedule_lazy()
+
+    @contextmanager
+    def batch(self):
+        """Apply several parameter changes with one refresh at the end."""
+        self._suspend += 1
+        try:
+            yield self
+        finally:
+            self._suspend -= 1
+            if not self._suspend and self._pending:
+                self.refresh()
+
+    def reset(self, event=None):
+        """Back to the paper coach (Table 1) and the default scenario settings."""
+        defaults = {k: self.scenario.param[k].default for k in SCENARIO_PARAMS}
+        with self.batch():
+            if self.preset != presets.PAPER_PRESET:
+                self.preset = presets.PAPER_PRESET
+            else:
+                self._apply_preset(presets.PAPER_PRESET)
+            self.scenario.param.update(**defaults)
+
+    # ---- construction -----------------------------------------------------------------------
+    def _owner(self, owner):
+        return self.scenario.coach if owner == "coach" else self.scenario
+
+    def _widget_value(self, key):
+        owner, pname = SLIDERS[key][:2]
+        value = getattr(self._owner(owner), pname)
+        return float(to_kmh(value)) if key == "lateral_speed" else float(value)
+
+    def _build_widgets(self):
+        w = self.widgets
+        w["preset"] = pn.widgets.Select.from_param(self.param.preset, name="Vehicle preset",
+                                                   css_classes=["rv-w-preset"], sizing_mode="stretch_width")
+        w["reset"] = pn.widgets.Button(name="Reset to paper coach (Table 1)", button_type="default",
+                                       css_classes=["rv-w-reset"], sizing_mode="stretch_width")
+        w["reset"].on_click(self.reset)
+        for key, (owner, pname, label, start, end, step, fmt) in SLIDERS.items():
+            value = self._widget_value(key)
+            w[key] = slider = pn.widgets.FloatSlider(
+                name=label, start=min(start, value), end=max(end, value), step=step, value=value, format=fmt,
+                css_classes=[f"rv-w-{key}"], sizing_mode="stretch_width")
+            slider.param.watch(self._on_slider, "value")
+        w["inertia_source"] = pn.widgets.RadioButtonGroup(
+            name="Roll inertia from", options=INERTIA_OPTIONS, value=self.coach.inertia_source,
+            css_classes=["rv-w-inertia_source"], sizing_mode="stretch_width", button_type="default")
+        w["inertia_source"].param.watch(lambda e: setattr(self.coach, "inertia_source", e.new), "value")
+        w["variant"] = pn.widgets.RadioButtonGroup(
+            name="§2.2 energy balance", options=list(VARIANTS), value=self.scenario.variant,
+            css_classes=["rv-w-variant"], sizing_mode="stretch_width", button_type="default")
+        w["variant"].param.watch(lambda e: setattr(self.scenario, "variant", e.new), "value")
+        w["duration_min"] = pn.widgets.FloatInput(name="Δt min [s]", value=self.scenario.duration_min, start=1e-5,
+                                                  end=10.0, step=1e-3, css_classes=["rv-w-duration_min"], width=130)
+        w["duration_max"] = pn.widgets.FloatInput(name="Δt max [s]", value=self.scenario.duration_max, start=1e-4,
+                                                  end=100.0, step=0.1, css_classes=["rv-w-duration_max"], width=130)
+        for key in ("duration_min", "duration_max"):
+            w[key].param.watch(lambda e, key=key: self._set_duration(key, e.new), "value")
+        w["log_x"] = pn.widgets.Checkbox.from_param(self.param.log_x, name="log Δt axis", css_classes=["rv-w-log_x"])
+        self._notes = {k: pn.pane.HTML("", stylesheets=[CSS], margin=(0, 10), sizing_mode="stretch_width",
+                                       css_classes=[f"rv-note-{k}"])
+                       for k in ("mass", "k1", "roll_inertia", "impact_height", "body_height", "trip_height",
+                                 "friction", "inertia", "preset")}
+
+    def _set_duration(self, key, value):
+        if value is None:
+            return
+        try:
+            setattr(self.scenario, key, float(value))
+        except ValueError as exc:  # outside the parameter's bounds: say so, keep the old value
+            self.panes["check"].object = f"Δt: {exc}"
+            self.panes["check"].visible = True
+
+    def _watch_coach(self, coach):
+        self._coach_watcher = coach.param.watch(self._on_model_change, list(COACH_PARAMS))
+
+    def _build_views(self):
+        backend = self.output_backend
+        s = self.scenario
+        for key in F.CURVE_KEYS:
+            self.figures[key] = F.build_figure(key, self._data(key) or self._empty_curve(key), log_x=self.log_x,
+                                               output_backend=backend)
+        self.figures["v2_vs_h"] = F.V2Figure(_empty_v2(s), output_backend=backend)
+        self.figures["motion"] = F.MotionFigure(_empty_motion(), output_backend=backend)
+        p = self.panes
+        for key in F.FIGURE_KEYS:
+            if key in self.figures:
+                p[key] = pn.pane.Bokeh(self.figures[key].figure, sizing_mode="stretch_width")
+            p[f"notes_{key}"] = pn.pane.HTML("", stylesheets=[CSS], sizing_mode="stretch_width",
+                                             css_classes=[f"rv-notes-{key}"])
+        p["check"] = pn.pane.Alert("", alert_type="danger", visible=False, sizing_mode="stretch_width",
+                                   css_classes=["rv-check"])
+        p["variant_note"] = pn.pane.Alert("", alert_type="warning", sizing_mode="stretch_width",
+                                          css_classes=["rv-variant-note"])
+        p["table"] = pn.pane.HTML("", stylesheets=[CSS], sizing_mode="stretch_width", css_classes=["rv-speed-table"])
+        p["paper_check"] = pn.pane.HTML("", stylesheets=[CSS], sizing_mode="stretch_width", css_classes=["rv-paper-check"])
+        p["motion_info"] = pn.pane.HTML("", stylesheets=[CSS], sizing_mode="stretch_width", css_classes=["rv-motion-info"])
+        player = pn.widgets.Player(name="Motion frame", start=0, end=1, value=0, step=1, interval=40,
+                                   loop_policy="once", show_loop_controls=False, css_classes=["rv-w-player"],
+                                   sizing_mode="stretch_width")
+        mf = self.figures["motion"]
+        player.jscallback(value=F.MotionFigure.FRAME_JS, args=dict(frames=mf.frames, body=mf.body, cg=mf.cg,
+                                                                   label=mf.label))
+        self.widgets["player"] = player
+        self.panes["report"] = self._report_button()
+
+    def _report_button(self):
+        """A "Download report" button, only when dashboards.report provides report_html()."""
+        try:
+            from dashboards.report import report_html
+        except ImportError:
+            return None
+        accepts_preset = "preset" in inspect.signature(report_html).parameters
+
+        def callback():
+            kw = dict(preset=self.preset) if accepts_preset else {}
+            try:
+                text = report_html(self.scenario, **kw)
+            except ValueError as exc:
+                text = (f"<!doctype html><meta charset='utf-8'><title>rollover report</title>"
+                        f"<p>No report for these parameters: {html.escape(str(exc))}</p>")
+            return io.BytesIO(text.encode("utf-8"))
+
+        return pn.widgets.FileDownload(callback=callback, filename="rollover-report.html", label="Download report",
+                                       button_type="primary", embed=False, css_classes=["rv-w-report"], width=170)
+
+    def _build_layout(self):
+        w, p = self.widgets, self.panes
+        card = dict(sizing_mode="stretch_width", margin=(4, 4), header_background="#f3f5f8")
+        sidebar = pn.Column(
+            pn.Card(w["preset"], self._notes["preset"], w["reset"], title="Vehicle", **card),
+            pn.Card(w["mass"], self._notes["mass"], w["track"], w["cg_height"], w["body_height"],
+                    self._notes["body_height"], w["trip_height"], self._notes["trip_height"],
+                    title="Geometry and mass", **card),
+            pn.Card(pn.pane.HTML("<b>Roll inertia from</b>", margin=(0, 10)), w["inertia_source"], self._notes["inertia"],
+                    w["roll_inertia"], self._notes["roll_inertia"], w["k1"], self._notes["k1"], title="Inertia", **card),
+            pn.Card(w["lateral_speed"], w["impact_height"], self._notes["impact_height"], w["friction"],
+                    self._notes["friction"], pn.pane.HTML("<b>§2.2 energy balance</b>", margin=(0, 10)), w["variant"],
+                    pn.Row(w["duration_min"], w["duration_max"]), w["log_x"], title="Impact", **card),
+            width=340, scroll=True, css_classes=["rv-sidebar"], margin=(0, 8, 0, 0),
+        )
+        tabs = pn.Tabs(
+            (TAB_NAMES[0], pn.Column(p["obstacle_vy0"], p["notes_obstacle_vy0"], p["obstacle_hg"],
+                                     p["notes_obstacle_hg"], sizing_mode="stretch_width")),
+            (TAB_NAMES[1], pn.Column(p["variant_note"], p["two_vehicle_y"], p["notes_two_vehicle_y"],
+                                     p["two_vehicle_z"], p["notes_two_vehicle_z"], p["two_vehicle_hp"],
+                                     p["notes_two_vehicle_hp"], sizing_mode="stretch_width")),
+            (TAB_NAMES[2], pn.Column(p["motion"], w["player"], p["motion_info"], p["v2_vs_h"], p["notes_v2_vs_h"],
+                                     sizing_mode="stretch_width")),
+            (TAB_NAMES[3], pn.Column(p["paper_check"], sizing_mode="stretch_width")),
+            (TAB_NAMES[4], self._equations()),
+            sizing_mode="stretch_width", dynamic=False, css_classes=["rv-tabs"],
+        )
+        tabs.param.watch(self._on_tab, "active")
+        self.tabs = tabs
+        header_items = [pn.pane.HTML(
+            '<div class="rv-header"><h1>Coach tripped rollover</h1><p>The models of Wu, Wang &amp; Chen, '
+            '<i>Symmetry</i> 2024, 16, 543 — critical impact force (§2) and critical rollover speeds (§3), '
+            'checked against their own equations.</p></div>', stylesheets=[CSS], sizing_mode="stretch_width")]
+        if p["report"] is not None:
+            header_items.append(p["report"])
+        main = pn.Column(
+            pn.Row(*header_items, sizing_mode="stretch_width"), p["check"],
+            pn.pane.HTML("<b>Critical speeds</b> (Table 2 of the paper beside ours)", margin=(0, 10)), p["table"],
+            tabs, sizing_mode="stretch_width", css_classes=["rv-main"],
+        )
+        return pn.Row(sidebar, main, sizing_mode="stretch_width", css_classes=["rv-dashboard"])
+
+    def _equations(self):
+        items = []
+        for title, eqs in EQUATIONS:
+            items.append(pn.pane.HTML(f'<div class="rv-eq-title">{html.escape(title)}</div>', stylesheets=[CSS],
+                                      margin=(8, 10, 0, 10)))
+            for number, latex, note in eqs:
+                row = [pn.pane.HTML(f"<b>{html.escape(number)}</b>", width=150, margin=(14, 10)),
+                       pn.pane.LaTeX(f"$${latex}$$", renderer="katex", sizing_mode="stretch_width",
+                                     css_classes=["rv-eq"])]
+                items.append(pn.Row(*row, sizing_mode="stretch_width"))
+                if note:
+                    items.append(pn.pane.HTML(f'<div class="rv-eq-note">{html.escape(note)}</div>', stylesheets=[CSS],
+                                              margin=(0, 10, 4, 170)))
+        return pn.Column(*items, sizing_mode="stretch_width", css_classes=["rv-equations"])
+
+    # ---- events -----------------------------------------------------------------------------
+    def _on_slider(self, event):
+        if self._syncing:
+            return
+        key = next(k for k, w in self.widgets.items() if w is event.obj)
+        owner, pname = SLIDERS[key][:2]
+        value = float(from_kmh(event.new)) if key == "lateral_speed" else float(event.new)
+        try:
+            setattr(self._owner(owner), pname, value)
+        except ValueError as exc:  # outside the parameter's own bounds
+            self.panes["check"].object = f"{SLIDERS[key][2]}: {exc}"
+            self.panes["check"].visible = True
+
+    def _sync_widgets(self):
+        """Model -> widgets (after a preset, a reset or a change from code)."""
+        self._syncing = True
+        try:
+            for key in SLIDERS:
+                value = self._widget_value(key)
+                w = self.widgets[key]
+                if w.start > value or w.end < value:
+                    w.param.update(start=min(w.start, value), end=max(w.end, value))
+                if not np.isclose(w.value, value, rtol=1e-12, atol=1e-12):
+                    w.value = value
+            if self.widgets["inertia_source"].value != self.coach.inertia_source:
+                self.widgets["inertia_source"].value = self.coach.inertia_source
+            if self.widgets["variant"].value != self.scenario.variant:
+                self.widgets["variant"].value = self.scenario.variant
+            for key in ("duration_min", "duration_max"):
+                if self.widgets[key].value != getattr(self.scenario, key):
+                    self.widgets[key].value = getattr(self.scenario, key)
+        finally:
+            self._syncing = False
+
+    def _on_model_change(self, *events):
+        self._sync_widgets()
+        self.refresh()
+
+    def _on_coach_replaced(self, event):
+        if event.old is not None:
+            event.old.param.unwatch(self._coach_watcher)
+        self._watch_coach(event.new)
+        self._sync_widgets()
+        self.refresh()
+
+    def _on_preset(self, event):
+        self._apply_preset(event.new)
+
+    def _apply_preset(self, name):
+        new = presets.coach_from_preset(name)
+        values = {k: v for k, v in new.param.values().items() if k in COACH_PARAMS}
+        self.coach.param.update(**values)
+
+    def _on_log_x(self, event):
+        with pn.io.hold():
+            for key in F.CURVE_KEYS:
+                data = self._data(key) or self._empty_curve(key)
+                self.figures[key] = F.build_figure(key, data, log_x=event.new, output_backend=self.output_backend)
+                self.panes[key].object = self.figures[key].figure
+
+    def _on_tab(self, event):
+        name = LAZY_TABS.get(event.new)
+        if name is not None and self._lazy_stale.get(name):
+            self._update_lazy(name)
+
+    # ---- updates ----------------------------------------------------------------------------
+    def _data(self, key):
+        """The data of one figure family, or None (and the reason in ``self._errors``) if the model refuses."""
+        try:
+            return F.DATA_FUNCTIONS[key](self.scenario)
+        except ValueError as exc:
+            self._errors[key] = str(exc)
+            return None
+
+    def _empty_curve(self, key):
+        """The shape of a family's data with every curve NaN (shown while the model refuses the inputs)."""
+        s = self.scenario
+        d = F.DATA_FUNCTIONS[key](Scenario(duration_min=s.duration_min, duration_max=s.duration_max,
+                                           n_durations=s.n_durations))
+        d = dict(d, bands=[], notes=[])
+        d["curves"] = [dict(c, k=np.full(d["dt"].size, np.nan), status=np.zeros(d["dt"].size, dtype=np.int8))
+                       for c in d["curves"]]
+        return d
+
+    def _update_check(self):
+        try:
+            self.coach.check()
+        except ValueError as exc:
+            self.panes["check"].object = (f"**Invalid combination:** {exc}. The views that need it say so below; "
+                                          f"the others still show the current parameters.")
+            self.panes["check"].visible = True
+        else:
+            if self.panes["check"].visible:
+                self.panes["check"].visible = False
+
+    def _update_curve(self, key):
+        self._errors.pop(key, None)
+        data = self._data(key)
+        fig = self.figures[key]
+        notes = self.panes[f"notes_{key}"]
+        if data is None:
+            fig.update(self._empty_curve(key))
+            text = _notes_html([], self._errors[key])
+        else:
+            fig.update(data)
+            vnote = data.get("variant_note")
+            text = _notes_html([n for n in data["notes"] if n != vnote])  # the variant note has its own alert
+            if key == "two_vehicle_y":
+                self._update_variant_note(vnote)
+        if notes.object != text:
+            notes.object = text
+
+    def _update_variant_note(self, text):
+        note = self.panes["variant_note"]
+        note.alert_type = "warning" if self.scenario.variant == "printed" else "info"
+        label = "**Printed eq (24), as in the paper.** " if self.scenario.variant == "printed" else ""
+        if note.object != label + text:
+            note.object = label + text
+
+    def _update_table(self):
+        data = F.critical_speed_data(self.scenario)
+        text = F.table_html(data)
+        if self.panes["table"].object != text:
+            self.panes["table"].object = text
+
+    def _update_control_notes(self):
+        c = self.coach
+        notes = control_notes(c, self.scenario)
+        notes["inertia"] = (f"I_xx used: {c.effective_roll_inertia:,.0f} kg m²"
+                            + (f" (measured; effective k₁ = {c.effective_k1:.3f})" if c.inertia_source == "measured"
+                               else f" (= k₁ m (T²/4 + H_g²), k₁ = {c.k1:g})"))
+        src = f"Source: {c.source}" if c.source else ""
+        assumed = "; ".join(f"{k}: {v}" for k, v in (c.assumptions or {}).items())
+        notes["preset"] = src + (f". Assumed — {assumed}" if assumed else "") + f". g = {c.g:g} m/s²."
+        for key, pane in self._notes.items():
+            text = f'<div class="rv-ctl-note">{html.escape(notes.get(key, ""))}</div>' if notes.get(key) else ""
+            if pane.object != text:
+                pane.object = text
+
+    def _active_lazy(self):
+        return LAZY_TABS.get(self.tabs.active)
+
+    def _schedule_lazy(self):
+        name = self._active_lazy()
+        if name is None:
+            return
+        if _in_server():
+            if not self._lazy_scheduled:
+                self._lazy_scheduled = True
+                pn.state.curdoc.add_next_tick_callback(self._run_lazy)
+        else:
+            self._update_lazy(name)
+
+    def _run_lazy(self):
+        self._lazy_scheduled = False
+        name = self._active_lazy()
+        if name is not None and self._lazy_stale.get(name):
+            self._update_lazy(name)
+
+    def _update_lazy(self, name):
+        with pn.io.hold():
+            if name == "s32":
+                for update, pane in ((self._update_v2, "notes_v2_vs_h"), (self._update_motion, "motion_info")):
+                    try:
+                        update()
+                    except Exception as exc:  # noqa: BLE001 - a §3.2 model failure must not break the page
+                        self.panes[pane].object = _notes_html([], f"§3.2 model error: {type(exc).__name__}: {exc}")
+            elif name == "paper":
+                text = paper_check_html(self.scenario)
+                if self.panes["paper_check"].object != text:
+                    self.panes["paper_check"].object = text
+        self._lazy_stale[name] = False
+
+    def _update_v2(self):
+        data = F.v2_vs_h_data(self.scenario)
+        self.figures["v2_vs_h"].update(data)
+        text = _notes_html(data["notes"])
+        if self.panes["notes_v2_vs_h"].object != text:
+            self.panes["notes_v2_vs_h"].object = text
+
+    def _update_motion(self):
+        data = F.motion_data(self.scenario)
+        mf = self.figures["motion"]
+        mf.update(data)
+        player = self.widgets["player"]
+        player.param.update(end=max(mf.n_frames - 1, 1), value=0)
+        if data["available"]:
+            text = (f'<p>Outcome at V_y0 = {float(to_kmh(self.scenario.lateral_speed)):.1f} km/h: '
+                    f'<b data-outcome>{html.escape(str(data["outcome"]))}</b></p>'
+                    + _notes_html([f"Events: {'; '.join(data['events'])}"] if data["events"] else []))
+        else:
+            text = f'<p class="rv-note">{html.escape(data.get("reason") or "")}</p>'
+        if self.panes["motion_info"].object != text:
+            self.panes["motion_info"].object = text
+
+
+def _empty_v2(scenario):
+    return dict(title="§3.2 critical speed for a 180° rollover V2 vs body height H", x_label="body height H [m]",
+                y_label="V2 [km/h]", available=False, h=np.array([]), v2_kmh=np.array([]), bands=[],
+                current_h=scenario.coach.body_height, current_v2_kmh=float("nan"), notes=[],
+                lines=[dict(key=k, label=k, y=float("nan"), color="#888888", dash="dashed")
+                       for k in ("cvs", "paper", "vy0")])
+
+
+def _empty_motion():
+    return dict(title="§3.2 motion", available=False, t=np.array([]), roll_deg=np.array([]), cg_y=np.array([]),
+                cg_z=np.array([]), phase=[], poly_y=[], poly_z=[], events=[], outcome=None, trip_point=(0.0, 0.0),
+                ground_y=(-6.0, 6.0), reason="")
+
+
+def create_dashboard(**kwargs):
+    """A fresh :class:`RolloverDashboard` (one per browser session; also displays in a notebook).
+
+    In a server session the URL query may choose the Bokeh backend, e.g. ``?backend=webgl``
+    (used by the latency benchmark).
+    """
+    pn.extension("katex", notifications=False)
+    if "output_backend" not in kwargs and _in_server():
+        args = pn.state.session_args or {}
+        backend = (args.get("backend") or [b""])[0].decode()
+        if backend in ("canvas", "webgl", "svg"):
+            kwargs["output_backend"] = backend
+    return RolloverDashboard(**kwargs)
