@@ -25,7 +25,7 @@ from pathlib import Path
 import numpy as np
 
 import rollover
-from rollover import paper, presets
+from rollover import presets
 from rollover.scenario import from_kmh, to_kmh
 
 __all__ = ["report_html", "write_report", "paper_findings", "run_record", "input_rows", "VY0_SELECTOR_KMH"]
@@ -136,10 +136,8 @@ _SELECTORS = {"obstacle_vy0": ("obstacle", None), "two_vehicle_y": ("two_vehicle
 
 def _figures(scenario):
     """Every figure family of the dashboard as standalone Bokeh models (:mod:`dashboards.figures`)."""
-    try:
-        from dashboards import figures as shared
-    except ImportError:  # the dashboard's figure module is not there yet
-        return _own_figures(scenario)
+    from dashboards import figures as shared
+
     data = shared.figure_data(scenario)
     static = shared.static_figures(scenario, data=data)
     out = []
@@ -155,158 +153,6 @@ def _figures(scenario):
         out.append(_Figure(key, _SECTIONS.get(key, "figures"), d.get("title", key), " ".join(notes), static[key],
                            selector=_SELECTORS.get(key) if not d.get("error") else None))
     return out
-
-
-_PALETTE = ("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b")
-_STATUS_FILL = {1: "#f4cccc", 2: "#e6e6e6"}
-
-
-def _base_figure(title, y_label, scenario, y_log=True):
-    from bokeh.models import HoverTool
-    from bokeh.plotting import figure
-
-    lo, hi = sorted((scenario.duration_min, scenario.duration_max))
-    fig = figure(title=title, x_axis_type="log", y_axis_type="log" if y_log else "linear",
-                 x_axis_label="collision duration Δt [s]", y_axis_label=y_label, height=380,
-                 sizing_mode="stretch_width", x_range=(lo, hi),
-                 tools="pan,wheel_zoom,box_zoom,reset,save", active_scroll=None, output_backend="canvas")
-    fig.add_tools(HoverTool(tooltips=[("curve", "@label"), ("Δt [s]", "@dt{0.0000}"), ("k [-]", "@k{0.000}")],
-                            mode="mouse"))
-    fig.toolbar.logo = None
-    return fig
-
-
-def _add_curve(fig, dt, sol, label, color, width=2.0, dash="solid"):
-    from bokeh.models import ColumnDataSource
-
-    k = np.asarray(sol.value, dtype=float)
-    src = ColumnDataSource(dict(dt=np.asarray(dt, dtype=float), k=k, label=[label] * len(dt)))
-    r = fig.line("dt", "k", source=src, color=color, line_width=width, line_dash=dash, legend_label=label)
-    _style_legend(fig)
-    return r
-
-
-def _style_legend(fig):
-    for legend in fig.legend:
-        legend.click_policy = "hide"
-        legend.background_fill_alpha = 0.6
-        legend.label_text_font_size = "8pt"
-        legend.spacing = 0
-        legend.padding = 4
-
-
-def _shade_status(fig, dt, sol, y_top):
-    """Shade Δt stretches of the highlighted curve where no critical force exists; return their text."""
-    from bokeh.models import BoxAnnotation
-
-    status = np.asarray(sol.status)
-    texts = []
-    edges = np.sqrt(dt[1:] * dt[:-1])
-    lefts = np.concatenate(([dt[0]], edges))
-    rights = np.concatenate((edges, [dt[-1]]))
-    start = 0
-    for i in range(1, len(status) + 1):
-        if i == len(status) or status[i] != status[start]:
-            code = int(status[start])
-            if code != rollover.CRITICAL:
-                fig.add_layout(BoxAnnotation(left=lefts[start], right=rights[i - 1], fill_color=_STATUS_FILL[code],
-                                             fill_alpha=0.5, line_alpha=0, level="underlay"))
-                texts.append(f"Δt {lefts[start]:.3g}–{rights[i - 1]:.3g} s: {rollover.STATUS_REASONS[code]}")
-            start = i
-    return texts
-
-
-def _y_range(*arrays, floor=1e-2):
-    vals = np.concatenate([np.asarray(a, dtype=float).ravel() for a in arrays])
-    vals = vals[np.isfinite(vals) & (vals > 0)]
-    if vals.size == 0:
-        return 0.1, 10.0
-    return max(vals.min() / 1.5, floor), vals.max() * 1.5
-
-
-def _own_figures(scenario):
-    """Minimal builder used until/unless dashboards.figures provides static_figures()."""
-    from bokeh.models import Range1d, Span
-
-    c = scenario.coach
-    dt = scenario.durations()
-    vy0 = float(to_kmh(scenario.lateral_speed))
-    family = paper.PAPER_VY0_FAMILY_KMH
-    figs = []
-
-    # §2.1, V_y0 family
-    fig = _base_figure("§2.1 obstacle: critical k_G against Δt, V_y0 family (Figs 2–5)", "k_G = F_Tf/(m g) [-]",
-                       scenario)
-    sols = [scenario.obstacle_curve(lateral_speed=float(from_kmh(v)), durations=dt) for v in family]
-    current = scenario.obstacle_curve(durations=dt)
-    for v, sol, color in zip(family, sols, _PALETTE):
-        _add_curve(fig, dt, sol, f"V_y0 = {v:g} km/h", color, width=1.5)
-    _add_curve(fig, dt, current, f"current V_y0 = {vy0:g} km/h", "black", width=3)
-    lo, hi = _y_range(*(s.value for s in sols), current.value, [c.ssf])
-    fig.y_range = Range1d(lo, hi)
-    fig.varea(x=dt, y1=np.where(np.isfinite(current.value), current.value, np.nan), y2=hi, fill_color="#d62728",
-              fill_alpha=0.08, legend_label="rollover (above the current curve)")
-    fig.add_layout(Span(location=c.ssf, dimension="width", line_dash="dashed", line_color="gray"))
-    notes = _shade_status(fig, dt, current, hi)
-    figs.append(_Figure("obstacle_vy0", "s21", fig.title.text,
-                        _caption("Above a curve, an impact of that force and duration rolls the coach 90°. "
-                                 f"Dashed: static tipping line k = T/(2H_g) = {c.ssf:.3f}.", notes),
-                        fig, selector=("obstacle", None)))
-
-    # §2.1, H_g family at the current V_y0
-    fig = _base_figure(f"§2.1 obstacle: H_g family at V_y0 = {vy0:g} km/h (Figs 6–8)", "k_G [-]", scenario)
-    arrays = []
-    for f, color in zip(paper.PAPER_HG_FAMILY_FACTORS, _PALETTE):
-        hg = c.cg_height * f
-        sol = scenario.obstacle_curve(cg_height=hg, durations=dt)
-        arrays.append(sol.value)
-        _add_curve(fig, dt, sol, f"H_g = {hg:.4g} m ({(f - 1) * 100:+.0f} %)", color, width=3 if f == 1 else 1.5)
-    fig.y_range = Range1d(*_y_range(*arrays))
-    figs.append(_Figure("obstacle_hg", "s21", fig.title.text,
-                        "The paper: H_g ± 20 % has little influence on the critical force.", fig))
-
-    # §2.2, V_y0 family, each component
-    variant = scenario.variant
-    for comp, sym, figs_no in (("y", "k_Gy (k_Gz = 0)", "Figs 14–17"), ("z", "k_Gz (k_Gy = 0)", "Figs 10–13")):
-        fig = _base_figure(f"§2.2 two vehicles: {sym} against Δt, V_y0 family ({figs_no}), {variant}",
-                           f"{sym.split()[0]} [-]", scenario)
-        sols = [scenario.two_vehicle_curve(comp, lateral_speed=float(from_kmh(v)), durations=dt) for v in family]
-        cur = scenario.two_vehicle_curve(comp, durations=dt)
-        for v, sol, color in zip(family, sols, _PALETTE):
-            _add_curve(fig, dt, sol, f"V_y0 = {v:g} km/h", color, width=1.5)
-        _add_curve(fig, dt, cur, f"current V_y0 = {vy0:g} km/h", "black", width=3)
-        fig.y_range = Range1d(*_y_range(*(s.value for s in sols), cur.value))
-        notes = _shade_status(fig, dt, cur, None)
-        figs.append(_Figure(f"two_vehicle_{comp}_vy0", "s22", fig.title.text,
-                            _caption(f"H_p = {c.impact_height:g} m, k_f = {scenario.friction:g}. "
-                                     + _VARIANT_NOTES[variant] + ".", notes), fig, selector=("two_vehicle", comp)))
-
-    # §2.2, H_p family at 15 km/h (as the paper) plus the current H_p
-    fig = _base_figure(f"§2.2 two vehicles: H_p family at V_y0 = {paper.PAPER_FAMILY_VY0_KMH:g} km/h (Figs 18–20)",
-                       "k_Gy, k_Gz [-]", scenario)
-    arrays = []
-    hps = sorted(set(paper.PAPER_HP_FAMILY) | {round(c.impact_height, 6)})
-    v15 = float(from_kmh(paper.PAPER_FAMILY_VY0_KMH))
-    for hp, color in zip(hps, _PALETTE):
-        if hp <= 0:
-            continue
-        cur = abs(hp - c.impact_height) < 1e-9
-        for comp, dash in (("y", "solid"), ("z", "dashed")):
-            sol = scenario.two_vehicle_curve(comp, lateral_speed=v15, impact_height=hp, durations=dt)
-            arrays.append(sol.value)
-            _add_curve(fig, dt, sol, f"k_G{comp}, H_p = {hp:g} m" + (" (current)" if cur else ""), color,
-                       width=3 if cur else 1.5, dash=dash)
-    fig.y_range = Range1d(*_y_range(*arrays))
-    figs.append(_Figure("two_vehicle_hp", "s22", fig.title.text,
-                        "Solid: k_Gy (k_Gz = 0); dashed: k_Gz (k_Gy = 0). k_Gy depends strongly on H_p, "
-                        "k_Gz hardly.", fig))
-    return figs
-
-
-def _caption(text, notes):
-    if notes:
-        text += " Shaded for the current V_y0: " + "; ".join(notes) + "."
-    return text
 
 
 # ---- V_y0 selector (CustomJS over precomputed curves) ----------------------------------------------

@@ -1,0 +1,79 @@
+"""The teaching notes: generated from notebooks/build_notebook.py, committed clean, and they execute.
+
+The notebook runs headless with nbclient and ipykernel (any cell error fails the test), and its
+executed outputs must carry the Panel/Bokeh bundle — the inline JS loaded by ``pn.extension(...,
+inline=True)`` and Panel's exec mimetype for the embedded views — not only plain-text reprs.
+"""
+from __future__ import annotations
+
+import importlib.util
+import json
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+NOTEBOOKS = ROOT / "notebooks"
+NOTEBOOK = NOTEBOOKS / "teaching-notes.ipynb"
+LOAD_MIME = "application/vnd.holoviews_load.v0+json"
+EXEC_MIME = "application/vnd.holoviews_exec.v0+json"
+
+
+def _builder():
+    spec = importlib.util.spec_from_file_location("build_notebook", NOTEBOOKS / "build_notebook.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_notebook_is_generated_by_the_builder():
+    assert NOTEBOOK.read_text(encoding="utf-8") == _builder().render(), \
+        "notebooks/teaching-notes.ipynb is out of date: run python notebooks/build_notebook.py"
+
+
+def test_notebook_is_committed_with_outputs_cleared():
+    nb = json.loads(NOTEBOOK.read_text(encoding="utf-8"))
+    code = [c for c in nb["cells"] if c["cell_type"] == "code"]
+    assert code and all(c["outputs"] == [] and c["execution_count"] is None for c in code)
+    source = "".join("".join(c["source"]) for c in code)
+    assert "inline=True" in source and "pn.extension(" in source
+    for name in ("Coach.paper()", "Scenario(coach=coach)", "RolloverDashboard(scenario=scenario)", "paper_check"):
+        assert name in source
+
+
+@pytest.fixture(scope="module")
+def executed():
+    import nbformat
+    from nbclient import NotebookClient
+
+    nb = nbformat.read(NOTEBOOK, as_version=4)
+    client = NotebookClient(nb, timeout=600, kernel_name="python3", allow_errors=False,
+                            resources={"metadata": {"path": str(NOTEBOOKS)}})
+    client.execute()  # raises CellExecutionError on the first failing cell
+    return nb
+
+
+def _outputs(nb):
+    for cell in nb.cells:
+        if cell.cell_type == "code":
+            yield from cell.outputs
+
+
+def test_notebook_executes_without_errors(executed):
+    errors = [o for o in _outputs(executed) if o.output_type == "error"]
+    assert errors == []
+    text = "".join(o.get("text", "") for o in _outputs(executed) if o.output_type == "stream")
+    assert "CVS1 by hand 15.60 km/h, rollover.critical_sliding_velocity 15.60 km/h" in text
+    assert "slip reproduction 70.0311" in text and "slip reproduction 73.8491" in text
+
+
+def test_executed_outputs_carry_the_panel_bokeh_bundle(executed):
+    datas = [o.get("data", {}) for o in _outputs(executed) if o.output_type in ("display_data", "execute_result")]
+    loads = [d for d in datas if LOAD_MIME in d]
+    assert loads, "pn.extension did not emit the HoloViz load bundle"
+    inline_js = max(len(str(d.get("application/javascript", ""))) for d in loads)
+    assert inline_js > 500_000, "the JS bundle is not inline (inline=True): saved outputs would need a CDN"
+    views = [d for d in datas if EXEC_MIME in d]
+    # the coach's controls, the energy view, §2.1, §2.2, §3.2, the paper check and the whole dashboard
+    assert len(views) >= 7, f"only {len(views)} live Panel views in the outputs"
+    assert all("text/html" in d for d in views)
