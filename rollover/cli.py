@@ -437,10 +437,10 @@ def _cmd_serve(args, out):
     origins = list(args.allow_websocket_origin or [])
     if args.address not in ("localhost", "127.0.0.1"):
         origins.append(f"{args.address}:{args.port}")
-    print(f"serving the dashboard on http://{args.address}:{args.port}/ (Ctrl-C stops)", file=sys.stderr)
-    pn.serve(create_dashboard, port=args.port, address=args.address,
-             show=args.show, title="Coach tripped rollover",
-             websocket_origin=origins or None, threaded=False)
+    print(f"serving the dashboard on http://{args.address}:{args.port}/app (Ctrl-C stops)", file=sys.stderr)
+    # the same app and URL as `panel serve app.py`: one fresh dashboard per browser session at /app
+    pn.serve({"app": create_dashboard}, port=args.port, address=args.address, show=args.show,
+             title="Coach tripped rollover", websocket_origin=origins or None, threaded=False)
     return 0
 
 

@@ -11,6 +11,7 @@ import math
 import os
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -249,3 +250,45 @@ def test_report_unwritable_path_is_a_one_line_error(tmp_path, capsys):
     status = main(["report", "-o", str(tmp_path / "missing-dir" / "r.html")])
     err = capsys.readouterr().err
     assert status == 2 and err.count("\n") == 1 and "--output" in err
+
+
+# ---- serve ------------------------------------------------------------------------------------------
+def _free_port():
+    import socket
+
+    with socket.socket() as sock:
+        sock.bind(("127.0.0.1", 0))
+        return sock.getsockname()[1]
+
+
+def test_serve_starts_the_dashboard():
+    import urllib.request
+
+    port = _free_port()
+    env = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
+    proc = subprocess.Popen([sys.executable, "-m", "rollover", "serve", "--port", str(port)], cwd=ROOT, env=env,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 90
+        page = None
+        while time.monotonic() < deadline and proc.poll() is None:
+            try:
+                with urllib.request.urlopen(f"http://127.0.0.1:{port}/app", timeout=10) as resp:
+                    page = resp.read().decode("utf-8")
+                    break
+            except OSError:
+                time.sleep(0.5)
+        assert proc.poll() is None, proc.communicate()[1][-2000:]
+        assert page is not None and "Coach tripped rollover" in page
+    finally:
+        proc.terminate()
+        try:
+            proc.wait(timeout=15)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait()
+
+
+def test_serve_bad_port(capsys):
+    assert main(["serve", "--port", "70000"]) == 2
+    assert "--port must lie in [0, 65535]" in capsys.readouterr().err
