@@ -1,4 +1,5 @@
 """``python -m rollover``: the same as the ``rollover`` command (see :mod:`rollover.cli`)."""
 from .cli import main
 
-raise SystemExit(main())
+if __name__ == "__main__":
+    raise SystemExit(main())
