@@ -379,7 +379,10 @@ def _print_curves(doc, out):
 
 def _cmd_table(args, out):
     scenario = scenario_from_args(args)
-    doc = table_data(scenario, args.preset)
+    try:
+        doc = table_data(scenario, args.preset)
+    except ValueError as exc:
+        raise CliError(_model_error(exc)) from None
     if args.json:
         json.dump(doc, out, indent=2, ensure_ascii=False)
         out.write("\n")
