@@ -206,26 +206,31 @@ for (const [table, shown] of pairs) {
   const k = Array.from(table.data['v' + i]);
   shown.data = {dt: shown.data.dt, k: k, label: k.map(() => 'selected V_y0 = ' + v + ' km/h')};
 }
+const has_v2 = v2 !== null && v2 !== undefined && isFinite(v2);
+const limits = 'CVS = ' + cvs.toFixed(2) + ' km/h' + (has_v2 ? ', V2 = ' + v2.toFixed(2) + ' km/h' : '');
 let text;
-if (v < cvs) { text = 'stays upright (below CVS = ' + cvs.toFixed(2) + ' km/h)'; }
-else if (v2 === null || v2 === undefined || !isFinite(v2)) { text = 'rolls at least 90° (at or above CVS = ' + cvs.toFixed(2) + ' km/h)'; }
-else if (v < v2) { text = 'rolls 90° onto its side (CVS = ' + cvs.toFixed(2) + ' ≤ V_y0 < V2 = ' + v2.toFixed(2) + ' km/h)'; }
-else { text = 'rolls 180° or more (V_y0 ≥ V2 = ' + v2.toFixed(2) + ' km/h)'; }
-outcome.text = '<b>At V_y0 = ' + v + ' km/h</b> the coach ' + text + '.';
+if (v < cvs) { text = 'stays upright'; }
+else if (!has_v2) { text = 'rolls at least 90°'; }
+else if (v < v2) { text = 'ends on its side (90°)'; }
+else { text = 'ends on its roof (180°)'; }
+outcome.text = '<b>At V_y0 = ' + v + ' km/h</b> the coach ' + text + ' (' + limits + ').';
 """
 
 
 def _outcome_text(v, rows):
+    """The selector's outcome line (the same rule as its CustomJS: V_y0 against CVS and V2)."""
     cvs, v2 = rows.get("CVS"), rows.get("V2")
+    has_v2 = v2 is not None and math.isfinite(v2)
+    limits = f"CVS = {cvs:.2f} km/h" + (f", V2 = {v2:.2f} km/h" if has_v2 else "")
     if v < cvs:
-        text = f"stays upright (below CVS = {cvs:.2f} km/h)"
-    elif v2 is None or not math.isfinite(v2):
-        text = f"rolls at least 90° (at or above CVS = {cvs:.2f} km/h)"
+        text = "stays upright"
+    elif not has_v2:
+        text = "rolls at least 90°"
     elif v < v2:
-        text = f"rolls 90° onto its side (CVS = {cvs:.2f} ≤ V_y0 < V2 = {v2:.2f} km/h)"
+        text = "ends on its side (90°)"
     else:
-        text = f"rolls 180° or more (V_y0 ≥ V2 = {v2:.2f} km/h)"
-    return f"<b>At V_y0 = {v:g} km/h</b> the coach {esc(text)}."
+        text = "ends on its roof (180°)"
+    return f"<b>At V_y0 = {v:g} km/h</b> the coach {esc(text)} ({esc(limits)})."
 
 
 # ---- HTML ------------------------------------------------------------------------------------------
@@ -377,8 +382,8 @@ def report_html(scenario, *, title=None, preset=None):
     if slider is not None:
         selector_html = (f'<div class="selector" id="vy0-selector">{divs["vy0_slider"]}{divs["vy0_outcome"]}'
                          '<span class="muted">Moves the dotted pink curve on the V_y0-family plots '
-                         f"({VY0_SELECTOR_KMH[0]:g}–{VY0_SELECTOR_KMH[-1]:g} km/h, precomputed); everything "
-                         "else is drawn for the report's V_y0.</span></div>")
+                         f"({VY0_SELECTOR_KMH[0]:g}–{VY0_SELECTOR_KMH[-1]:g} km/h, precomputed) and compares it with CVS "
+                         "and V2; everything else is drawn for the report's V_y0.</span></div>")
     vy0 = float(to_kmh(scenario.lateral_speed))
     from rollover.cli import outcome as _outcome
 

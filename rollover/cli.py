@@ -288,17 +288,33 @@ def _parameters(scenario):
 
 
 def outcome(scenario, rows):
-    """What the coach does at the scenario's V_y0 by the table's CVS and V2 (None if V2 is absent)."""
+    """What the coach does at the scenario's V_y0: the §3.2 simulation's outcome when available,
+    else the comparison with the table's CVS (and V2), with the thresholds in brackets."""
     speeds = {r["key"]: r["speed_m_s"] for r in rows}
+    kmh = {k: float(to_kmh(v)) for k, v in speeds.items()}
+    bracket = f"CVS = {kmh['CVS']:.2f} km/h" + (f", V2 = {kmh['V2']:.2f} km/h"
+                                                 if "V2" in kmh and math.isfinite(kmh["V2"]) else "")
+    try:
+        from .rollover_180 import simulate_rollover
+    except ImportError:
+        simulate_rollover = None
+    if simulate_rollover is not None:
+        try:
+            result = str(simulate_rollover(scenario.coach, scenario.lateral_speed).outcome)
+        except ValueError:
+            result = None
+        if result:
+            verb = "" if result.startswith("stays") else "ends "
+            return f"{verb}{result} ({bracket}; §3.2 simulation)"
     v = scenario.lateral_speed
     if v < speeds["CVS"]:
-        return "stays upright (V_y0 below CVS)"
+        return f"stays upright (below {bracket})"
     v2 = speeds.get("V2")
     if v2 is None or not math.isfinite(v2):
-        return "rolls at least 90° (V_y0 at or above CVS; 180° threshold V2 not available)"
+        return f"rolls at least 90° ({bracket}; the 180° threshold is not available)"
     if v < v2:
-        return "rolls 90° onto its side (CVS <= V_y0 < V2)"
-    return "rolls 180° or more (V_y0 >= V2)"
+        return f"ends on its side (90°) ({bracket})"
+    return f"ends on its roof (180°) ({bracket})"
 
 
 def table_data(scenario, preset=None):
@@ -349,7 +365,8 @@ def _print_table(doc, out):
     lines = [header]
     for r in doc["rows"]:
         lines.append((r["name"], r["equation"], _fmt(r["speed_km_h"], 2), _fmt(r["speed_m_s"], 3),
-                      _fmt(r["paper_km_h"], 4, "-"), _fmt(r["paper_reproduction"], 4, "-")))
+                      "-" if r["paper_km_h"] is None else f"{r['paper_km_h']:g}",  # as printed
+                      _fmt(r["paper_reproduction"], 4, "-")))
     widths = [max(len(line[i]) for line in lines) for i in range(len(header))]
     for i, line in enumerate(lines):
         print("  " + "  ".join(c.ljust(w) if j < 2 else c.rjust(w) for j, (c, w) in enumerate(zip(line, widths))),

@@ -113,7 +113,7 @@ def test_user_text_is_escaped(tmp_path):
 def test_variant_and_options_reach_the_report():
     text = report_html(Scenario(variant="energy-consistent", lateral_speed=20 / 3.6))
     assert "energy-consistent" in text and "dimensionally inconsistent; its lateral" not in text
-    assert "rolls" in text  # 20 km/h is above CVS
+    assert "on its side" in text or "at least 90°" in text  # 20 km/h is above CVS
 
 
 # ---- in Chromium, offline ------------------------------------------------------------------------
@@ -202,7 +202,10 @@ def test_report_vy0_selector_in_browser(browser, report_file):
         page.evaluate(set_vy0, 40)
         page.wait_for_function(outcome_has, arg="At V_y0 = 40 km/h", timeout=10000)
         text = page.evaluate("() => Bokeh.documents[0].get_model_by_name('vy0_outcome').text")
-        assert "At V_y0 = 40 km/h" in text and "rolls" in text
+        v2 = {r["key"]: r["speed_km_h"] for r in Scenario().critical_speed_table()}.get("V2")
+        expected = ("rolls at least 90°" if v2 is None or not math.isfinite(v2)
+                    else "on its side (90°)" if 40 < v2 else "on its roof (180°)")
+        assert "At V_y0 = 40 km/h" in text and expected in text
         assert errors == [] and aborted == []
     finally:
         page.close()
