@@ -296,8 +296,13 @@ required centripetal acceleration exceeds what gravity provides ($N < 0$) it **l
 the roof only if the energy left after that impact can lift the CG over the new pivot (eqs 45–46). The
 critical speed for this is $V_2$.
 
+The event lists below show one thing the paper's prose does not: for Table 1 the ground force is already
+negative at the trip above a modest speed, so the coach leaves the ground at once and the first phase is a
+flight, not a pivot.
+
 The paper never gives the body height $H$ that eq (43) needs; this coach assumes 3.2 m. Play the motion at
-the current $V_{y0}$, then change $V_{y0}$ and $H$:
+the current $V_{y0}$ (15 km/h: it tips and falls back), then set $V_{y0}$ to 30 and to 45 km/h and play it
+again; change $H$ too:
 """),
     code(r"""
 board_180 = RolloverDashboard(scenario=scenario)
@@ -308,19 +313,21 @@ pn.Column(pn.Row(board_180.widgets["lateral_speed"], board_180.widgets["body_hei
           board_180.panes["v2_vs_h"], board_180.panes["notes_v2_vs_h"], sizing_mode="stretch_width")
 """),
     md(r"""
-The phases of the motion at the current $V_{y0}$, as the dashboard's motion view computes them:
+The phases, as the dashboard's motion view computes them, at three speeds — below CVS, between CVS and
+$V_2$, and above $V_2$ — each on a scenario of its own, so the widgets above are not disturbed:
 """),
     code(r"""
-motion = F.motion_data(scenario)
-if motion["available"]:
+for v_kmh in (15.0, 30.0, 45.0):
+    motion = F.motion_data(Scenario(coach=coach, lateral_speed=float(from_kmh(v_kmh))))
+    if not motion["available"]:
+        print(motion["reason"])
+        break
     phases = pd.DataFrame({"t [s]": motion["t"], "roll [°]": motion["roll_deg"], "phase": motion["phase"]})
-    first = phases.groupby("phase", sort=False).head(1)   # when each phase starts
-    print("outcome:", motion["outcome"])
+    starts = phases[phases["phase"] != phases["phase"].shift()]      # where each phase begins
+    print(f"V_y0 = {v_kmh:g} km/h: {motion['outcome']}")
     for event in motion["events"]:
-        print(" -", event)
-    display(first.round(3).reset_index(drop=True))
-else:
-    print(motion["reason"])
+        print("   -", event)
+    print("   phases:", " → ".join(f"{p} (t = {t:.3f} s)" for p, t in zip(starts["phase"], starts["t [s]"])))
 """),
     md(r"""
 **Exercises**
