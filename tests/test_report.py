@@ -158,11 +158,12 @@ def test_report_in_browser_offline(browser, report_file, artifacts_dir):
     page, aborted, errors = _open(browser, report_file)
     try:
         figures = page.evaluate(_CANVAS_JS)
-        assert len(figures) >= 5, figures  # the five k–Δt families at least (+ §3.2 when available)
+        assert len(figures) == 7, figures  # five k–Δt families, V2 against H, the motion
         for name, n in figures:
             assert n > 0, f"figure {name} has no canvas"
-        expected = {"obstacle_vy0", "obstacle_hg", "two_vehicle_y", "two_vehicle_z", "two_vehicle_hp"}
-        assert expected <= {name for name, _ in figures}
+        expected = {"obstacle_vy0", "obstacle_hg", "two_vehicle_y", "two_vehicle_z", "two_vehicle_hp", "v2_vs_h",
+                    "motion"}
+        assert expected == {name for name, _ in figures}
         cells = page.evaluate("""() => Object.fromEntries(Array.from(
             document.querySelectorAll('#critical-speeds tbody tr')).map(
             tr => [tr.dataset.key, Array.from(tr.cells).map(td => td.textContent.trim())]))""")
@@ -220,6 +221,28 @@ def test_malicious_text_does_not_run_in_browser(browser, tmp_path):
         assert page.evaluate("() => window.__pwned === undefined")
         assert page.title() == EVIL_TITLE
         assert page.inner_text("#preset-name") == EVIL_PRESET
+        assert errors == [] and aborted == []
+    finally:
+        page.close()
+
+
+@pytest.mark.browser
+def test_report_motion_frames_play_offline(browser, report_file):
+    """The §3.2 motion view scrubs through its precomputed frames with no Python."""
+    assert 'data-figure="motion"' in report_file.read_text(encoding="utf-8")
+    page, aborted, errors = _open(browser, report_file)
+    try:
+        find = """() => { const doc = Bokeh.documents[0];
+            const sliders = [...doc._all_models.values()].filter(m => m.type === 'Slider' && m.title === 'frame');
+            const body = doc.get_model_by_name('motion:body');
+            return {n: sliders.length, end: sliders.length ? sliders[0].end : 0, y: Array.from(body.data.y)}; }"""
+        before = page.evaluate(find)
+        assert before["n"] == 1 and before["end"] > 1, "the motion figure has no frame slider"
+        page.evaluate("""(end) => { const doc = Bokeh.documents[0];
+            const s = [...doc._all_models.values()].find(m => m.type === 'Slider' && m.title === 'frame');
+            s.value = end; }""", before["end"])
+        page.wait_for_function("""(y0) => { const y = Array.from(Bokeh.documents[0].get_model_by_name('motion:body').data.y);
+            return JSON.stringify(y) !== JSON.stringify(y0); }""", arg=before["y"], timeout=10000)
         assert errors == [] and aborted == []
     finally:
         page.close()
