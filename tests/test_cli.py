@@ -90,8 +90,8 @@ def test_table_json_numbers():
     assert rows["CVS"]["paper_km_h"] is None
     assert doc["parameters"]["vy0_km_h"] == pytest.approx(15.0) and doc["preset"] == "Paper coach (Table 1)"
     assert doc["outcome"].startswith("stays upright")  # 15 km/h < CVS = 16.68 km/h
-    if "V2" in rows:  # the §3.2 row arrives with rollover.rollover_180, through the table
-        assert rows["V2"]["paper_km_h"] == 100.368
+    assert rows["V2"]["paper_km_h"] == 100.368  # the §3.2 row, through Scenario.critical_speed_table()
+    assert rows["V2"]["speed_km_h"] > rows["CVS"]["speed_km_h"]
 
 
 def test_table_text():

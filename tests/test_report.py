@@ -172,6 +172,8 @@ def test_report_in_browser_offline(browser, report_file, artifacts_dir):
         assert cells["CVS"][2] == f"{cvs_measured_kmh():.2f}"
         assert cells["CVS1"][3] == f"{cvs_k1_kmh(1 / 3) / 3.6:.3f}"
         assert cells["CVS1"][4] == "70.0311" and cells["CVS2"][4] == "73.8491"
+        v2 = {r["key"]: r for r in Scenario().critical_speed_table()}["V2"]  # §3.2, through the table
+        assert cells["V2"][2] == f"{v2['speed_km_h']:.2f}" and cells["V2"][4] == "100.368"
         page.screenshot(path=str(artifacts_dir / "report.png"), full_page=True)
         assert errors == []
         assert aborted == [], f"the report requested {len(aborted)} non-file URLs: {aborted[:5]}"
