@@ -597,12 +597,13 @@ def _corner_height_fun(b, k, z0, vz, phi0, om, lift):
         return f
     s0, c0 = math.sin(phi0), math.cos(phi0)
     rho, drho = -u * s0 + w * c0, -u * c0 - w * s0
-    r0, r1 = z0 + rho, vz + om * drho     # both ~0 at a lift-off (contact, zero velocity)
+    # z_P(0) = z0 + rho and z_P'(0) = vz + om drho vanish exactly (contact, zero velocity at the
+    # release); their rounding residue would swamp z_P/t² near t = 0, so they are left out
 
     def f(t):
         x = om * t
         sr = -x * x * x / 6.0 * (1.0 - x * x / 20.0) if abs(x) < 1e-2 else math.sin(x) - x
-        return r0 + r1 * t + drho * sr - 0.5 * g * t * t - 2.0 * rho * math.sin(0.5 * x) ** 2
+        return drho * sr - 0.5 * g * t * t - 2.0 * rho * math.sin(0.5 * x) ** 2
     return f
 
 
@@ -635,7 +636,7 @@ def _flight_landing(b, z0, vz, phi0, om, lift_k, want_dip=True):
             t_emerge = 1.5 * curv0 / jerk if jerk > 0 else math.inf
         else:
             h = lambda x: f(x) / (x * x)  # noqa: E731  (z_P/t²: no double zero at t = 0)
-            lo = 1e-9 * max(t_end, 1e-9)
+            lo = 1e-7 * max(t_end, 1e-9)
             hi = max(1e-6, 1e-3 * t_end)
             while h(hi) <= 0.0 and hi < t_end:
                 hi *= 2.0
@@ -664,11 +665,13 @@ def _flight_landing(b, z0, vz, phi0, om, lift_k, want_dip=True):
             s = (dz + math.sqrt(dz * dz + 2.0 * M[k] * max(z, 0.0))) / M[k]
             if s < step:
                 step = s
-        if zmin <= 1e-11 or step <= 1e-15 * (1.0 + t):
+        if kmin is not None and (zmin <= 1e-11 or step <= 1e-15 * (1.0 + t)):
             best_k = kmin
             if dzmin < 0.0 and zmin > 0.0:
                 t += zmin / -dzmin            # last Newton step from the safe side: error O(z²)
             break
+        if step <= 1e-15 * (1.0 + t):         # a corner touching with zero velocity, not approaching
+            step = 1e-9 * max(t_end, 1e-6)
         if lift_k is not None and not active[lift_k] and t + step > t_emerge:
             step = max(t_emerge - t, 0.0)
         t += step
@@ -747,7 +750,7 @@ def _run_chain(b, V, backend, *, stop_at_roof=False, t_max=math.inf, need_time=T
     """Trip at A, then pivot / flight / impacts until the body rests on a face (or ``stop_at_roof``)."""
     out = _ChainResult()
     om, _ = _corner_impact(b, 0, 0.0, V, 0.0, 0.0)       # eq (32): L_A = m V (H_g − h)
-    out.events.append(("trip", 0.0, 0, 0.0, f"trip at A, ω2 = {om:.4g} rad/s"))
+    out.events.append(("trip", 0.0, 0, 0.0, f"trip at A, ω2 = {om:.4g} rad/s", 0.0, om))
     slot, phi, yp, t = 0, 0.0, 0.0, 0.0
     route = "side landing"
     roof_seen = False
@@ -764,7 +767,7 @@ def _run_chain(b, V, backend, *, stop_at_roof=False, t_max=math.inf, need_time=T
             return out
         if piv.over_top:
             out.events.append(("over-the-top", piv.t_top, k, piv.phi_top,
-                               f"CG passes over corner {CORNERS[k]}"))
+                               f"CG passes over corner {CORNERS[k]}", math.nan, math.nan))
         if piv.kind == "lift-off":
             t = piv.t_end
             if slot == 0 and phi == 0.0 and piv.phi_end == 0.0:
@@ -776,7 +779,8 @@ def _run_chain(b, V, backend, *, stop_at_roof=False, t_max=math.inf, need_time=T
             yG, zG = yp - R * math.cos(psi), R * math.sin(psi)
             vy, vz = piv.om_end * R * math.sin(psi), piv.om_end * R * math.cos(psi)
             out.events.append(("lift-off", t, k, piv.phi_end,
-                               f"lift-off from {CORNERS[k]} (N < 0) at roll {math.degrees(piv.phi_end):.1f}°"))
+                               f"lift-off from {CORNERS[k]} (N < 0) at roll {math.degrees(piv.phi_end):.1f}°",
+                               piv.om_end, piv.om_end))
             fl = backend.flight(b, t, yG, zG, vy, vz, piv.phi_end, piv.om_end, k, need_time)
             out.steps.append(fl.step)
             if fl.dip > 1e-9:
@@ -790,14 +794,18 @@ def _run_chain(b, V, backend, *, stop_at_roof=False, t_max=math.inf, need_time=T
             turns = phi_c / (2.0 * math.pi)
             out.events.append(("landing", t, kc, phi_c,
                                f"lands on corner {CORNERS[kc]} at roll {math.degrees(phi_c):.1f}°; "
-                               f"ω {piv.om_end:.4g} → {om2:.4g} rad/s"))
+                               f"ω {piv.om_end:.4g} → {om2:.4g} rad/s", piv.om_end, om2))
             if phi_c > math.pi + 1e-9 or phi_c < -1e-9:
                 out.flags.append(f"first contact after {math.degrees(phi_c):.0f}° of roll in the air "
                                  f"({turns:.2f} turns) on corner {CORNERS[kc]}")
             new_slot, inside = _slot_for(kc, phi_c)
-            if not inside:
-                out.flags.append(f"corner {CORNERS[kc]} lands while the roll {math.degrees(phi_c):.1f}° is outside "
-                                 f"its lowest-corner range (another corner is below the ground)")
+            phi_piv = min(max(phi_c, new_slot * _HALF_PI), (new_slot + 1) * _HALF_PI)
+            if phi_piv != phi_c:
+                # only possible while a sunk corner is ignored: the body lies on the face between the two,
+                # so its pivot about the landed corner starts from that face (both paths alike)
+                out.flags.append(f"corner {CORNERS[kc]} lands at roll {math.degrees(phi_c):.2f}°, outside its "
+                                 f"lowest-corner range (a sunk corner is below the ground): the pivot starts "
+                                 f"from the face at {math.degrees(phi_piv):.0f}°")
             if kc in (1, 2) and not roof_seen:
                 roof_seen = True
                 out.margin = _margin(b, kc, om2, psi2) if kc == 1 else 1.0
@@ -807,7 +815,7 @@ def _run_chain(b, V, backend, *, stop_at_roof=False, t_max=math.inf, need_time=T
                     return out
             ry, _ = b.rel(kc, phi_c)
             yp = yG + fl.vy * (fl.t_end - piv.t_end) + ry
-            slot, phi, om = new_slot, phi_c, om2
+            slot, phi, om = new_slot, phi_piv, om2
             continue
         # a face lands
         t = piv.t_end
@@ -823,7 +831,8 @@ def _run_chain(b, V, backend, *, stop_at_roof=False, t_max=math.inf, need_time=T
         ry, _ = b.rel(q, piv.phi_end)
         yq = yG + ry
         out.events.append(("face-landing", t, q, piv.phi_end,
-                           f"{_FACES[face % 4]} lands (impact at {CORNERS[q]}); ω {piv.om_end:.4g} → {om2:.4g} rad/s"))
+                           f"{_FACES[face % 4]} lands (impact at {CORNERS[q]}); ω {piv.om_end:.4g} → {om2:.4g} rad/s",
+                           piv.om_end, om2))
         if q in (1, 2) and not roof_seen:
             roof_seen = True
             out.margin = _margin(b, q, om2, psi2) if q == 1 else 1.0
@@ -834,7 +843,8 @@ def _run_chain(b, V, backend, *, stop_at_roof=False, t_max=math.inf, need_time=T
         rest, why = _rest_on_face(b, face, q, k, om2, forward)
         if rest:
             out.face = face
-            out.events.append(("rest", t, -1, face * _HALF_PI, f"at rest on the {_FACES[face % 4]}: {why}"))
+            out.events.append(("rest", t, -1, face * _HALF_PI, f"at rest on the {_FACES[face % 4]}: {why}",
+                               om2, 0.0))
             out.steps.append(_Step("rest", t, math.inf, face=face, phi0=face * _HALF_PI, yp=yq,
                                    corner=q, slot=new_slot))
             if not roof_seen:
@@ -940,8 +950,9 @@ class _OdeBackend:
         o.step = _Step("pivot", t0, t0, corner=k, slot=slot, phi0=phi, om0=om, yp=yp, psi0=psi0, motion=None)
         d = 1.0 if om > 0 else (-1.0 if om < 0 else (1.0 if psi0 > _HALF_PI else -1.0))
         if (d > 0 and phi >= phi_hi) or (d < 0 and phi <= phi_lo):
-            o.kind, o.forward = "face", d > 0
-            o.t_end, o.phi_end, o.om_end, o.psi_end = t0, phi_hi if d > 0 else phi_lo, om, psi0
+            o.kind, o.forward = "face", d > 0      # already at or past that face: lands now, snapped to it
+            o.t_end, o.phi_end, o.om_end = t0, phi_hi if d > 0 else phi_lo, om
+            o.psi_end = o.phi_end + off
             return o
         if lift_off and n_ratio(0.0, [phi, om]) < -_TOL_N:
             o.kind, o.forward = "lift-off", d > 0
@@ -1046,7 +1057,8 @@ def _landmarks(b):
 
     lo = min(s0, c0)
     s_star = min(1.0, max(lo, math.sqrt((1.0 - kap) / (3.0 * kap))))
-    beta_lift = 3.0 * kap * s_star - 2.0 * kap * s0 + (1.0 - kap) / s_star
+    # < 0: even from rest the fall after the top makes the hinge pull (slender body): lift-off for any V
+    beta_lift = max(0.0, 3.0 * kap * s_star - 2.0 * kap * s0 + (1.0 - kap) / s_star)
     beta_trip = (1.0 - kap * c0 * c0) / s0
     return cvs, v_of_beta(beta_lift), v_of_beta(beta_trip)
 
@@ -1205,6 +1217,8 @@ class RolloverEvent:
     corner: str | None  #: the corner involved (:data:`CORNERS`), None for "rest"
     roll_angle: float   #: roll angle at the event [rad]
     detail: str         #: one line for people
+    omega_before: float = math.nan  #: roll rate just before [rad/s] (impacts, lift-off, trip)
+    omega_after: float = math.nan   #: roll rate just after [rad/s]
 
     def __str__(self):
         return f"t = {self.t:.3f} s, roll {math.degrees(self.roll_angle):.1f}°: {self.detail}"
@@ -1231,6 +1245,9 @@ class RolloverResult:
         CG velocity [m/s].
     phase : ndarray of str
         Per sample, one of :data:`PHASES`.
+    segment : ndarray of int
+        Per sample, the index of the phase it belongs to (consecutive phases of the same kind, e.g.
+        two roof-corner pivots, have different indices).
     events : tuple of RolloverEvent
     flags : tuple of str
         Anything unexpected (a corner sinking below the ground after lift-off, a landing after more
@@ -1255,6 +1272,7 @@ class RolloverResult:
     cg_vy: np.ndarray
     cg_vz: np.ndarray
     phase: np.ndarray
+    segment: np.ndarray
     events: tuple
     flags: tuple
     outcome: str
@@ -1530,10 +1548,12 @@ def simulate_rollover(coach, lateral_speed, *, method="analytic", t_max=None, n_
     if face != expected:
         flags.append(f"rolled through {math.degrees(top):.0f}° and came to rest on the {resting} "
                      f"(roll {math.degrees(face * _HALF_PI):.0f}°)")
-    events = tuple(RolloverEvent(float(te), kind, (CORNERS[k] if k >= 0 else None), float(ph), detail)
-                   for kind, te, k, ph, detail in chain.events)
+    events = tuple(RolloverEvent(float(te), kind, (CORNERS[k] if k >= 0 else None), float(ph), detail,
+                                 float(w1), float(w2))
+                   for kind, te, k, ph, detail, w1, w2 in chain.events)
     return RolloverResult(t=t, roll_angle=series[0], roll_rate=series[1], cg_y=series[2], cg_z=series[3] + b.ht,
-                          cg_vy=series[4], cg_vz=series[5], phase=series[6], events=events, flags=tuple(flags),
+                          cg_vy=series[4], cg_vz=series[5], phase=series[6], segment=series[7],
+                          events=events, flags=tuple(flags),
                           outcome=outcome, resting_on=resting, max_roll=float(top),
                           margin=float(chain.margin) if chain.margin_corner >= 0 else math.nan,
                           lateral_speed=V, method=method, track=b.T, cg_height=b.hg, body_height=b.H,
@@ -1585,7 +1605,7 @@ def _evaluate(b, steps, t):
             y[sel], z[sel] = s.yp - ry, -rz
             vy[sel], vz[sel] = 0.0, 0.0
             phase[sel] = PHASE_REST
-    return phi, om, y, z, vy, vz, phase.astype(str)
+    return phi, om, y, z, vy, vz, phase.astype(str), idx
 
 
 
