@@ -21,7 +21,8 @@ phases, each with the paper's equation and, where the printed text is wrong, the
    (the roof corner B in the paper's scenario; any corner, after any number of turns, is detected).
 5. **No lift-off**: the coach pivots about A until its side lands (roll 90°); that landing is the
    impact at B. Then L_B = ω (I_xx + m (T²/4 − (H_g − h)(H − H_g))), which is ≤ 0 for tall bodies:
-   the side landing alone can then never start a roll over B.
+   the side landing alone can then never start a roll over B. (With lift-off such a coach still
+   reaches its roof after a flight; ``lift_off=False`` holds the pivot and then V2 = inf.)
 6. **Plastic impact** at the landing corner P: ⚑ eqs (43)+(44) as typeset do not conserve angular
    momentum about B; we use that conservation directly,
    (I_xx + m R_P²) ω_p2 = I_xx ω + m [(r_CG − r_P) × v_CG], R2 = √(T²/4 + (H − H_g)²) for P = B.
@@ -30,11 +31,17 @@ phases, each with the paper's equation and, where the printed text is wrong, the
 
 V2 is the smallest lateral speed above CVS (eq 28) for which (7) holds at the first roof-corner
 impact. :func:`simulate_rollover` follows the same phases and the impacts after it (rocking on a face,
-the roof landing) until the body rests on a face, and returns time series for an animation.
+the roof landing: a face that lands is an impact at its far corner, Housner's rule [2]) until the
+body rests on a face, and returns time series for an animation. Its outcome is the rollover gone
+through (largest roll < 90°, 90°–180°, ≥ 180°), so it changes exactly at CVS and at V2.
+
+Releasing a hinged pivot where N = 0 leaves the pivot corner accelerating *down* (−g κ cos²θ): in a
+band of speeds below V2 the released wheel sinks into the ground before the rotation lifts it. The
+paper's flight is kept, the sunk corner ignored until it re-emerges, and the depth flagged.
 
 Two implementations
-    ``"analytic"`` (used by the app): closed-form ω(θ), algebraic lift-off, exact parabola, one
-    scalar root per landing, and Jacobi elliptic functions for θ(t) in the pivot phases.
+    ``"analytic"`` (used by the app): closed-form ω(θ), algebraic lift-off, exact parabola with a
+    safe-step search for the first contact, and Jacobi elliptic functions for θ(t) in the pivots.
     ``"ode"`` (cross-check): :func:`scipy.integrate.solve_ivp` with events for every phase.
     The impact algebra (angular-momentum conservation) is shared and checked by hand in the tests.
 
@@ -77,7 +84,7 @@ __all__ = [
     "trip_velocity_components", "trip_velocity_components_printed",
     "normal_force_ratio", "lifts_off", "lifts_off_printed",
     "roof_corner_impact", "roof_corner_impact_printed", "rollover_margin",
-    "paper_findings",
+    "body_height_for_v2", "paper_findings",
 ]
 
 #: Table 2's printed V2 [km/h]. Not reproducible from eqs (32)–(46) for any plausible body height.
@@ -250,6 +257,10 @@ def normal_force_ratio(theta, omega, *, radius, roll_inertia, mass, g=STANDARD_G
     float or ndarray
         N/(m g); negative means the pivot would have to pull: the body lifts off (:func:`lifts_off`).
 
+    References
+    ----------
+    .. [1] Wu, Wang & Chen (2024), eqs (35), (41).
+
     Examples
     --------
     At rest on the pivot with the CG straight above it the contact carries the whole weight:
@@ -323,6 +334,10 @@ def roof_corner_impact(omega1, v_y1, v_z1, theta_p, *, roll_inertia, mass, radiu
     -------
     float or ndarray
         ω_p2 [rad/s].
+
+    References
+    ----------
+    .. [1] Wu, Wang & Chen (2024), eqs (43)–(45).
 
     Examples
     --------
@@ -831,7 +846,8 @@ def _run_chain(b, V, backend, *, stop_at_roof=False, t_max=math.inf, need_time=T
         ry, _ = b.rel(q, piv.phi_end)
         yq = yG + ry
         out.events.append(("face-landing", t, q, piv.phi_end,
-                           f"{_FACES[face % 4]} lands (impact at {CORNERS[q]}); ω {piv.om_end:.4g} → {om2:.4g} rad/s",
+                           f"the {_FACES[face % 4]} {'land' if face % 4 == 0 else 'lands'} (impact at "
+                           f"{CORNERS[q]}); ω {piv.om_end:.4g} → {om2:.4g} rad/s",
                            piv.om_end, om2))
         if q in (1, 2) and not roof_seen:
             roof_seen = True
@@ -1382,8 +1398,9 @@ def critical_velocity_180(track, cg_height, body_height, *, roll_inertia, mass, 
     ----------
     .. [1] Wu, Wang & Chen (2024), Symmetry 16, 543, §3.2, eqs (32)–(46).
     """
-    inputs = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in
-                                   (track, cg_height, body_height, roll_inertia, mass, trip_height)))
+    names = ("track", "cg_height", "body_height", "roll_inertia", "mass", "trip_height")
+    values = (track, cg_height, body_height, roll_inertia, mass, trip_height)
+    inputs = np.broadcast_arrays(*(check_finite(n, x) for n, x in zip(names, values)))
     g = float(check_positive("g", g, "m/s^2"))
     if inputs[0].ndim == 0:
         return critical_velocity_180_solution(*(float(x) for x in inputs[:3]), roll_inertia=float(inputs[3]),
@@ -1415,6 +1432,10 @@ def critical_velocity_180_solution(track, cg_height, body_height, *, roll_inerti
     Returns
     -------
     V2Solution
+
+    References
+    ----------
+    .. [1] Wu, Wang & Chen (2024), Symmetry 16, 543, §3.2, eqs (32)–(46).
 
     Examples
     --------
@@ -1492,6 +1513,16 @@ def simulate_rollover(coach, lateral_speed, *, method="analytic", t_max=None, n_
     Returns
     -------
     RolloverResult
+
+    Notes
+    -----
+    Validity as :func:`critical_velocity_180`; after the roof-corner impact the motion depends on the
+    face rule, which the paper does not have. Anything unexpected is in ``flags``.
+
+    References
+    ----------
+    .. [1] Wu, Wang & Chen (2024), Symmetry 16, 543, §3.2, eqs (32)–(46).
+    .. [2] Housner (1963), Bull. Seism. Soc. Am. 53, 403–417.
 
     Examples
     --------
