@@ -208,13 +208,11 @@ def test_contact_force_is_a_quadratic_in_sin_theta_sympy():
     s = sp.sin(th)
     assert sp.simplify(sp.expand_trig(n_ratio - (3 * kap * s**2 - rr * e / g * s + 1 - kap))) == 0
     # and the module's eq (41) evaluation agrees with that form numerically
-    vals = dict(theta=0.9, omega=2.0, radius=1.47, roll_inertia=1.1e4, mass=1e4, g=9.8)
     ipn = 1.1 + 1.47**2
     en = 2.0**2 + 2 * 9.8 * 1.47 * math.sin(0.9) / ipn
     kn = 1.47**2 / ipn
     quad = 3 * kn * math.sin(0.9) ** 2 - 1.47 * en / 9.8 * math.sin(0.9) + 1 - kn
     assert normal_force_ratio(0.9, 2.0, radius=1.47, roll_inertia=1.1e4, mass=1e4, g=9.8) == pytest.approx(quad)
-    assert vals
 
 
 def test_lift_off_sign_slip():
