@@ -288,33 +288,9 @@ def _parameters(scenario):
 
 
 def outcome(scenario, rows):
-    """What the coach does at the scenario's V_y0: the §3.2 simulation's outcome when available,
-    else the comparison with the table's CVS (and V2), with the thresholds in brackets."""
-    speeds = {r["key"]: r["speed_m_s"] for r in rows}
-    kmh = {k: float(to_kmh(v)) for k, v in speeds.items()}
-    bracket = f"CVS = {kmh['CVS']:.2f} km/h" + (f", V2 = {kmh['V2']:.2f} km/h"
-                                                 if "V2" in kmh and math.isfinite(kmh["V2"]) else "")
-    try:
-        from .rollover_180 import simulate_rollover
-    except ImportError:
-        simulate_rollover = None
-    if simulate_rollover is not None:
-        try:
-            result = str(simulate_rollover(scenario.coach, scenario.lateral_speed).outcome)
-        except ValueError:
-            result = None
-        if result:
-            verb = "" if result.startswith("stays") else "ends "
-            return f"{verb}{result} ({bracket}; §3.2 simulation)"
-    v = scenario.lateral_speed
-    if v < speeds["CVS"]:
-        return f"stays upright (below {bracket})"
-    v2 = speeds.get("V2")
-    if v2 is None or not math.isfinite(v2):
-        return f"rolls at least 90° ({bracket}; the 180° threshold is not available)"
-    if v < v2:
-        return f"ends on its side (90°) ({bracket})"
-    return f"ends on its roof (180°) ({bracket})"
+    """What the coach does at the scenario's V_y0 as a phrase after "the coach" (see Scenario.outcome)."""
+    out = scenario.outcome(rows)
+    return ("ends " if out.outcome.startswith("on its") else "") + out.summary
 
 
 def table_data(scenario, preset=None):

@@ -41,7 +41,7 @@ class Coach(param.Parameterized):
     inertia_source = param.Selector(default="measured", objects=["measured", "k1"],
                                     label="Roll inertia from",
                                     doc="'measured': use roll_inertia; 'k1': I_xx = k1 m (T²/4 + H_g²).")
-    impact_height = param.Number(0.8, bounds=(0.0, 5.0), label="Impact height H_p [m]",
+    impact_height = param.Number(0.8, bounds=(0.05, 5.0), label="Impact height H_p [m]",
                                  doc="Height of the two-vehicle collision point P above the ground H_p [m] (§2.2).")
     body_height = param.Number(3.2, bounds=(0.5, 5.0), label="Body height H [m]",
                                doc="Height of the roof corner above the ground H [m] (§3.2).")

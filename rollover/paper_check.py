@@ -11,7 +11,6 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import paper
-from .critical_speed import critical_sliding_velocity
 from .scenario import to_kmh
 
 __all__ = ["Finding", "paper_check", "REFERENCE_DURATIONS"]

@@ -5,6 +5,9 @@ pure model functions with the coach's parameters; they add no physics.
 """
 from __future__ import annotations
 
+import math
+from dataclasses import dataclass
+
 import numpy as np
 import param
 
@@ -14,7 +17,7 @@ from .critical_speed import K1_CORRECTED, K1_UNIFORM, critical_sliding_velocity
 from .obstacle_impact import obstacle_critical_force_solution, obstacle_min_duration
 from .two_vehicle_impact import VARIANTS, two_vehicle_critical_force_solution
 
-__all__ = ["Scenario", "KMH", "to_kmh", "from_kmh"]
+__all__ = ["Scenario", "Outcome", "KMH", "to_kmh", "from_kmh"]
 
 #: 1 km/h in m/s.
 KMH = 1.0 / 3.6
@@ -28,6 +31,26 @@ def to_kmh(speed):
 def from_kmh(speed):
     """km/h -> m/s."""
     return np.asarray(speed, dtype=float) / 3.6 + 0.0
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """What the coach does at the scenario's V_y0, in the words every view uses.
+
+    Attributes
+    ----------
+    outcome : str
+        "stays upright", "on its side (90°)", "on its roof (180°)", or "rolls at least 90°" when the
+        §3.2 model cannot tell.
+    summary : str
+        One line for a page: the outcome with the thresholds in brackets.
+    source : str
+        "§3.2 simulation" or "CVS/V2 thresholds".
+    """
+
+    outcome: str
+    summary: str
+    source: str
 
 
 class Scenario(param.Parameterized):
@@ -149,6 +172,35 @@ class Scenario(param.Parameterized):
             row["speed_m_s"] = value
             row["speed_km_h"] = float(to_kmh(value))
         return rows
+
+    def outcome(self, rows=None):
+        """What the coach does at ``lateral_speed``: the §3.2 simulation's outcome, thresholds as context.
+
+        ``rows`` may pass an already computed :meth:`critical_speed_table` to avoid recomputing it.
+
+        Returns
+        -------
+        Outcome
+        """
+        rows = self.critical_speed_table() if rows is None else rows
+        kmh = {r["key"]: r["speed_km_h"] for r in rows}
+        bracket = f"CVS = {kmh['CVS']:.2f} km/h" + (
+            f", V2 = {kmh['V2']:.2f} km/h" if math.isfinite(kmh.get("V2", math.nan)) else "")
+        try:
+            from .rollover_180 import simulate_rollover
+        except ImportError:  # §3.2 not available in this build
+            simulate_rollover = None
+        if simulate_rollover is not None:
+            result = str(simulate_rollover(self.coach, self.lateral_speed).outcome)
+            return Outcome(result, f"{result} ({bracket}; §3.2 simulation)", "§3.2 simulation")
+        speed = float(to_kmh(self.lateral_speed))
+        if speed < kmh["CVS"]:
+            result = "stays upright"
+        elif "V2" not in kmh:
+            result = "rolls at least 90°"
+        else:
+            result = "on its side (90°)" if speed < kmh["V2"] else "on its roof (180°)"
+        return Outcome(result, f"{result} ({bracket})", "CVS/V2 thresholds")
 
     def _v2_row(self):
         try:

@@ -69,3 +69,15 @@ def test_family_in_one_call_equals_one_call_per_member():
         for i, h in enumerate(hp):
             np.testing.assert_allclose(fam.root[i], s.two_vehicle_curve("y", impact_height=h, variant=variant).root,
                                        rtol=1e-14)
+
+
+def test_outcome_follows_the_lateral_speed_and_the_thresholds():
+    s = Scenario()
+    rows = {r["key"]: r for r in s.critical_speed_table()}
+    cvs, v2 = rows["CVS"]["speed_m_s"], rows["V2"]["speed_m_s"]
+    expected = [(0.9 * cvs, "stays upright"), (1.1 * cvs, "on its side (90°)"), (1.05 * v2, "on its roof (180°)")]
+    for speed, words in expected:
+        s.lateral_speed = speed
+        out = s.outcome()
+        assert out.outcome == words
+        assert f"CVS = {rows['CVS']['speed_km_h']:.2f} km/h" in out.summary
