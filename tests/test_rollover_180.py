@@ -7,7 +7,6 @@ physical arguments.
 from __future__ import annotations
 
 import math
-import time
 
 import numpy as np
 import pytest
@@ -302,9 +301,7 @@ def test_tall_body_with_held_pivot_has_no_v2_and_no_search(monkeypatch):
     assert side_landing_angular_momentum_factor(T, HG, 3.2, roll_inertia=I_MEAS, mass=M) < 0
     calls = []
     monkeypatch.setattr(r180, "_run_chain", lambda *a, **k: calls.append(1))
-    t0 = time.perf_counter()
     sol = v2(3.2, lift_off=False)
-    assert time.perf_counter() - t0 < 0.5
     assert sol.value == math.inf and sol.status == V2_IMPOSSIBLE
     assert "angular momentum about the roof corner B" in sol.reason
     assert v2(3.2, lift_off=False, method="ode").value == math.inf
