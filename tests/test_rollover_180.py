@@ -427,3 +427,37 @@ def test_bad_simulation_options_raise():
         simulate_rollover(c, 5.0, t_max=-1.0)
     with pytest.raises(ValueError, match="body_height"):
         simulate_rollover(Coach.paper(body_height=1.0), 5.0)
+
+
+def test_v2_of_table1_by_an_independent_flight_calculation():
+    """Written apart from the module: lift-off at the trip (ω² H_g > g (1 − m T²/(4 I_D))), a free
+    flight with constant ω, the roof corner B landing, angular momentum about B conserved, eq (46).
+    Table 1 with H = 3.2 m gives V2 = 11.4488 m/s (41.22 km/h)."""
+    from scipy.optimize import brentq
+
+    m, t_, hg, ixx, g, h = 10138.0, 1.9951, 1.083, 11529.0, 9.787, 3.2
+    i_d = ixx + m * (t_**2 / 4 + hg**2)
+    r2 = math.hypot(t_ / 2, h - hg)
+
+    def margin(v):
+        w = m * v * hg / i_d
+        assert w * w * hg > g * (1 - m * t_**2 / (4 * i_d))  # airborne from the trip on
+
+        def z_b(t):  # height of the roof corner B (body point (T/2, H − H_g) from the CG), clockwise roll w t
+            phi = w * t
+            return hg + w * t_ / 2 * t - g * t * t / 2 - t_ / 2 * math.sin(phi) + (h - hg) * math.cos(phi)
+
+        t = np.arange(1e-4, 3.0, 1e-3)
+        first = int(np.argmax(np.array([z_b(x) for x in t]) <= 0))
+        tl = brentq(z_b, t[first - 1], t[first])
+        phi = w * tl
+        ry = -(t_ / 2 * math.cos(phi) + (h - hg) * math.sin(phi))  # CG − B, lateral
+        rz = t_ / 2 * math.sin(phi) - (h - hg) * math.cos(phi)     # CG − B, vertical
+        vy, vz = w * hg, w * t_ / 2 - g * tl
+        w_after = (ixx * w + m * (rz * vy - ry * vz)) / (ixx + m * r2**2)
+        return 0.5 * (ixx + m * r2**2) * w_after**2 / (m * g * r2) - (1 - rz / r2)
+
+    expected = brentq(margin, 10.0, 12.0)
+    assert expected == pytest.approx(11.4488, abs=1e-4)
+    got = critical_velocity_180(t_, hg, h, roll_inertia=ixx, mass=m, g=g)
+    assert got == pytest.approx(expected, rel=1e-6)
