@@ -6,9 +6,10 @@ updated in place, only the columns that changed, in one batch per change (``pn.i
 update costs little more than a trivial Panel app and the user's zoom and pan survive it.
 
 Sliders send their ``value`` while dragging; Panel coalesces the browser's events (it processes
-the latest value after a 50 ms debounce, never a backlog), so curves follow the handle. The §3.2
-views (V2 against H, the motion) and the paper check are computed only while their tab is shown,
-after the visible plots have been sent.
+the latest value after a 50 ms debounce, never a backlog), so curves follow the handle. Only the
+shown tab's views are recomputed (the tabs are dynamic: the browser holds only the shown tab); the
+§3.2 views (V2 against H, the motion) and the paper check are computed after the visible plots have
+been sent.
 
 >>> d = create_dashboard()
 >>> d.scenario.lateral_speed = 30 / 3.6
@@ -52,9 +53,19 @@ SLIDERS = {
     "roll_inertia": ("coach", "roll_inertia", "Measured I_xx [kg m²]", 1000.0, 100000.0, 1.0, "0,0"),
     "friction": ("scenario", "friction", "Ground friction k_f [-]", 0.0, 1.5, 0.01, "0.00"),
 }
-#: Tabs of the main area; the ones in LAZY_TABS are computed only while shown.
-TAB_NAMES = ("§2.1 Obstacle impact", "§2.2 Two-vehicle impact", "§3.2 Motion and V2", "Paper check", "Equations")
-LAZY_TABS = {2: "s32", 3: "paper"}
+#: Tabs of the main area, and the views in each: a view is recomputed only while its tab is shown
+#: (the others are marked stale and catch up when their tab is opened). Tabs are dynamic, so the
+#: browser holds only the shown tab's models.
+#: One figure family per tab: a slider step then repaints one figure (each visible Bokeh figure
+#: costs ~20 ms of paint per update in headless Chromium without a GPU).
+TAB_NAMES = ("§2.1 k_G: V_y0 family", "§2.1 k_G: H_g family", "§2.2 k_Gy: V_y0 family", "§2.2 k_Gz: V_y0 family",
+             "§2.2 H_p family", "§3.2 Motion and V2", "Paper check", "Equations")
+TAB_VIEWS = {0: ("obstacle_vy0",), 1: ("obstacle_hg",), 2: ("two_vehicle_y",), 3: ("two_vehicle_z",),
+             4: ("two_vehicle_hp",), 5: ("s32",), 6: ("paper",), 7: ()}
+#: Views that are computed after the shown plots have been sent (a next-tick callback in a server).
+DEFERRED_VIEWS = ("s32", "paper")
+#: In a server session, the table and the notes follow the last slider change by this much [ms].
+TEXT_DELAY_MS = 250
 INERTIA_OPTIONS = {"measured I_xx": "measured", "I_xx from k₁": "k1"}
 COACH_PARAMS = ("mass", "track", "cg_height", "roll_inertia", "k1", "inertia_source", "impact_height",
                 "body_height", "trip_height", "g", "source", "assumptions")
@@ -108,8 +119,11 @@ class RolloverDashboard(pn.viewable.Viewer):
         super().__init__(**params)
         self._suspend = 0
         self._pending = False
-        self._lazy_stale = {name: True for name in LAZY_TABS.values()}
-        self._lazy_scheduled = False
+        self._stale = {v: True for views in TAB_VIEWS.values() for v in views}
+        self._defer_text = False
+        self._pending_text = {}
+        self._text_generation = 0
+        self._deferred_scheduled = False
         self._syncing = False
         self._errors = {}
         self.widgets = {}
@@ -123,7 +137,7 @@ class RolloverDashboard(pn.viewable.Viewer):
         self._watch_coach(self.scenario.coach)
         self.param.watch(self._on_log_x, "log_x")
         self.param.watch(self._on_preset, "preset")
-        self.refresh(lazy=True)
+        self.refresh(all_tabs=True)
 
     # ---- public -----------------------------------------------------------------------------
     @property
@@ -133,25 +147,63 @@ class RolloverDashboard(pn.viewable.Viewer):
     def __panel__(self):
         return self._layout
 
-    def refresh(self, lazy=False):
-        """Recompute and push every visible view (and, with ``lazy=True``, the tab-gated ones too)."""
+    def refresh(self, all_tabs=False):
+        """Recompute and push the views of the shown tab (of every tab with ``all_tabs=True``).
+
+        The critical-speed table, the validity message and the control notes are always updated;
+        the views of hidden tabs are marked stale and recomputed when their tab is opened.
+        """
         if self._suspend:
             self._pending = True
             return
         self._pending = False
+        for view in self._stale:
+            self._stale[view] = True
+        # In a server, the text (table, notes) follows TEXT_DELAY_MS after the last change, so a drag
+        # moves the curves at full rate and the tables settle when the slider rests.
+        self._defer_text = _in_server() and not all_tabs
+        try:
+            with pn.io.hold():
+                self._update_check()
+                views = [v for vs in TAB_VIEWS.values() for v in vs] if all_tabs else TAB_VIEWS[self.tabs.active]
+                for view in views:
+                    if view in DEFERRED_VIEWS and not all_tabs:
+                        continue
+                    self._update_view(view)
+                self._update_table()
+                self._update_control_notes()
+        finally:
+            self._defer_text = False
+        if not all_tabs:
+            self._schedule_deferred()
+        if self._pending_text:
+            self._schedule_text()
+
+    def _set_text(self, pane, text):
+        """Set an HTML pane's text (a str, or a callable making it) now, or a moment later while a
+        server refresh defers text."""
+        if self._defer_text:
+            self._pending_text[id(pane)] = (pane, text)
+            return
+        self._pending_text.pop(id(pane), None)
+        text = text() if callable(text) else text
+        if pane.object != text:
+            pane.object = text
+
+    def _schedule_text(self):
+        self._text_generation += 1
+        generation = self._text_generation
+        pn.state.curdoc.add_timeout_callback(lambda: self._flush_text(generation), TEXT_DELAY_MS)
+
+    def _flush_text(self, generation=None):
+        if generation is not None and generation != self._text_generation:
+            return  # a later change has rescheduled it
+        pending, self._pending_text = self._pending_text, {}
         with pn.io.hold():
-            self._update_check()
-            for key in F.CURVE_KEYS:
-                self._update_curve(key)
-            self._update_table()
-            self._update_control_notes()
-            for name in self._lazy_stale:
-                self._lazy_stale[name] = True
-            if lazy:
-                for name in LAZY_TABS.values():
-                    self._update_lazy(name)
-        if not lazy:
-            self._schedule_lazy()
+            for pane, text in pending.values():
+                text = text() if callable(text) else text
+                if pane.object != text:
+                    pane.object = text
 
     @contextmanager
     def batch(self):
@@ -185,32 +237,32 @@ class RolloverDashboard(pn.viewable.Viewer):
 
     def _build_widgets(self):
         w = self.widgets
-        w["preset"] = pn.widgets.Select.from_param(self.param.preset, name="Vehicle preset",
+        w["preset"] = pn.widgets.Select.from_param(self.param.preset, label="Vehicle preset",
                                                    css_classes=["rv-w-preset"], sizing_mode="stretch_width")
-        w["reset"] = pn.widgets.Button(name="Reset to paper coach (Table 1)", button_type="default",
+        w["reset"] = pn.widgets.Button(label="Reset to paper coach (Table 1)", color="default",
                                        css_classes=["rv-w-reset"], sizing_mode="stretch_width")
         w["reset"].on_click(self.reset)
         for key, (owner, pname, label, start, end, step, fmt) in SLIDERS.items():
             value = self._widget_value(key)
             w[key] = slider = pn.widgets.FloatSlider(
-                name=label, start=min(start, value), end=max(end, value), step=step, value=value, format=fmt,
+                label=label, start=min(start, value), end=max(end, value), step=step, value=value, format=fmt,
                 css_classes=[f"rv-w-{key}"], sizing_mode="stretch_width")
             slider.param.watch(self._on_slider, "value")
         w["inertia_source"] = pn.widgets.RadioButtonGroup(
-            name="Roll inertia from", options=INERTIA_OPTIONS, value=self.coach.inertia_source,
-            css_classes=["rv-w-inertia_source"], sizing_mode="stretch_width", button_type="default")
+            label="Roll inertia from", options=INERTIA_OPTIONS, value=self.coach.inertia_source,
+            css_classes=["rv-w-inertia_source"], sizing_mode="stretch_width", color="default")
         w["inertia_source"].param.watch(lambda e: setattr(self.coach, "inertia_source", e.new), "value")
         w["variant"] = pn.widgets.RadioButtonGroup(
-            name="§2.2 energy balance", options=list(VARIANTS), value=self.scenario.variant,
-            css_classes=["rv-w-variant"], sizing_mode="stretch_width", button_type="default")
+            label="§2.2 energy balance", options=list(VARIANTS), value=self.scenario.variant,
+            css_classes=["rv-w-variant"], sizing_mode="stretch_width", color="default")
         w["variant"].param.watch(lambda e: setattr(self.scenario, "variant", e.new), "value")
-        w["duration_min"] = pn.widgets.FloatInput(name="Δt min [s]", value=self.scenario.duration_min, start=1e-5,
+        w["duration_min"] = pn.widgets.FloatInput(label="Δt min [s]", value=self.scenario.duration_min, start=1e-5,
                                                   end=10.0, step=1e-3, css_classes=["rv-w-duration_min"], width=130)
-        w["duration_max"] = pn.widgets.FloatInput(name="Δt max [s]", value=self.scenario.duration_max, start=1e-4,
+        w["duration_max"] = pn.widgets.FloatInput(label="Δt max [s]", value=self.scenario.duration_max, start=1e-4,
                                                   end=100.0, step=0.1, css_classes=["rv-w-duration_max"], width=130)
         for key in ("duration_min", "duration_max"):
             w[key].param.watch(lambda e, key=key: self._set_duration(key, e.new), "value")
-        w["log_x"] = pn.widgets.Checkbox.from_param(self.param.log_x, name="log Δt axis", css_classes=["rv-w-log_x"])
+        w["log_x"] = pn.widgets.Checkbox.from_param(self.param.log_x, label="log Δt axis", css_classes=["rv-w-log_x"])
         self._notes = {k: pn.pane.HTML("", stylesheets=[CSS], margin=(0, 10), sizing_mode="stretch_width",
                                        css_classes=[f"rv-note-{k}"])
                        for k in ("mass", "k1", "roll_inertia", "impact_height", "body_height", "trip_height",
@@ -233,7 +285,7 @@ class RolloverDashboard(pn.viewable.Viewer):
         s = self.scenario
         for key in F.CURVE_KEYS:
             self.figures[key] = F.build_figure(key, self._data(key) or self._empty_curve(key), log_x=self.log_x,
-                                               output_backend=backend)
+                                               output_backend=backend, short_title=True)
         self.figures["v2_vs_h"] = F.V2Figure(_empty_v2(s), output_backend=backend)
         self.figures["motion"] = F.MotionFigure(_empty_motion(), output_backend=backend)
         p = self.panes
@@ -244,12 +296,13 @@ class RolloverDashboard(pn.viewable.Viewer):
                                              css_classes=[f"rv-notes-{key}"])
         p["check"] = pn.pane.Alert("", alert_type="danger", visible=False, sizing_mode="stretch_width",
                                    css_classes=["rv-check"])
-        p["variant_note"] = pn.pane.Alert("", alert_type="warning", sizing_mode="stretch_width",
-                                          css_classes=["rv-variant-note"])
+        for k in ("y", "z", "hp"):  # one per §2.2 tab
+            p[f"variant_note_{k}"] = pn.pane.Alert("", alert_type="warning", sizing_mode="stretch_width",
+                                                   css_classes=["rv-variant-note"])
         p["table"] = pn.pane.HTML("", stylesheets=[CSS], sizing_mode="stretch_width", css_classes=["rv-speed-table"])
         p["paper_check"] = pn.pane.HTML("", stylesheets=[CSS], sizing_mode="stretch_width", css_classes=["rv-paper-check"])
         p["motion_info"] = pn.pane.HTML("", stylesheets=[CSS], sizing_mode="stretch_width", css_classes=["rv-motion-info"])
-        player = pn.widgets.Player(name="Motion frame", start=0, end=1, value=0, step=1, interval=40,
+        player = pn.widgets.Player(label="Motion frame", start=0, end=1, value=0, step=1, interval=40,
                                    loop_policy="once", show_loop_controls=False, css_classes=["rv-w-player"],
                                    sizing_mode="stretch_width")
         mf = self.figures["motion"]
@@ -276,7 +329,7 @@ class RolloverDashboard(pn.viewable.Viewer):
             return io.BytesIO(text.encode("utf-8"))
 
         return pn.widgets.FileDownload(callback=callback, filename="rollover-report.html", label="Download report",
-                                       button_type="primary", embed=False, css_classes=["rv-w-report"], width=170)
+                                       color="primary", embed=False, css_classes=["rv-w-report"], width=170)
 
     def _build_layout(self):
         w, p = self.widgets, self.panes
@@ -293,17 +346,18 @@ class RolloverDashboard(pn.viewable.Viewer):
                     pn.Row(w["duration_min"], w["duration_max"]), w["log_x"], title="Impact", **card),
             width=340, scroll=True, css_classes=["rv-sidebar"], margin=(0, 8, 0, 0),
         )
+        col = dict(sizing_mode="stretch_width")
         tabs = pn.Tabs(
-            (TAB_NAMES[0], pn.Column(p["obstacle_vy0"], p["notes_obstacle_vy0"], p["obstacle_hg"],
-                                     p["notes_obstacle_hg"], sizing_mode="stretch_width")),
-            (TAB_NAMES[1], pn.Column(p["variant_note"], p["two_vehicle_y"], p["notes_two_vehicle_y"],
-                                     p["two_vehicle_z"], p["notes_two_vehicle_z"], p["two_vehicle_hp"],
-                                     p["notes_two_vehicle_hp"], sizing_mode="stretch_width")),
-            (TAB_NAMES[2], pn.Column(p["motion"], w["player"], p["motion_info"], p["v2_vs_h"], p["notes_v2_vs_h"],
-                                     sizing_mode="stretch_width")),
-            (TAB_NAMES[3], pn.Column(p["paper_check"], sizing_mode="stretch_width")),
-            (TAB_NAMES[4], self._equations()),
-            sizing_mode="stretch_width", dynamic=False, css_classes=["rv-tabs"],
+            (TAB_NAMES[0], pn.Column(p["obstacle_vy0"], p["notes_obstacle_vy0"], **col)),
+            (TAB_NAMES[1], pn.Column(p["obstacle_hg"], p["notes_obstacle_hg"], **col)),
+            (TAB_NAMES[2], pn.Column(p["variant_note_y"], p["two_vehicle_y"], p["notes_two_vehicle_y"], **col)),
+            (TAB_NAMES[3], pn.Column(p["variant_note_z"], p["two_vehicle_z"], p["notes_two_vehicle_z"], **col)),
+            (TAB_NAMES[4], pn.Column(p["variant_note_hp"], p["two_vehicle_hp"], p["notes_two_vehicle_hp"], **col)),
+            (TAB_NAMES[5], pn.Column(p["motion"], w["player"], p["motion_info"], p["v2_vs_h"], p["notes_v2_vs_h"],
+                                     **col)),
+            (TAB_NAMES[6], pn.Column(p["paper_check"], **col)),
+            (TAB_NAMES[7], self._equations()),
+            sizing_mode="stretch_width", dynamic=True, css_classes=["rv-tabs"],
         )
         tabs.param.watch(self._on_tab, "active")
         self.tabs = tabs
@@ -392,13 +446,15 @@ class RolloverDashboard(pn.viewable.Viewer):
         with pn.io.hold():
             for key in F.CURVE_KEYS:
                 data = self._data(key) or self._empty_curve(key)
-                self.figures[key] = F.build_figure(key, data, log_x=event.new, output_backend=self.output_backend)
+                self.figures[key] = F.build_figure(key, data, log_x=event.new, output_backend=self.output_backend,
+                                                   short_title=True)
                 self.panes[key].object = self.figures[key].figure
 
     def _on_tab(self, event):
-        name = LAZY_TABS.get(event.new)
-        if name is not None and self._lazy_stale.get(name):
-            self._update_lazy(name)
+        with pn.io.hold():
+            for view in TAB_VIEWS.get(event.new, ()):
+                if self._stale.get(view):
+                    self._update_view(view)
 
     # ---- updates ----------------------------------------------------------------------------
     def _data(self, key):
@@ -442,23 +498,18 @@ class RolloverDashboard(pn.viewable.Viewer):
             fig.update(data)
             vnote = data.get("variant_note")
             text = _notes_html([n for n in data["notes"] if n != vnote])  # the variant note has its own alert
-            if key == "two_vehicle_y":
-                self._update_variant_note(vnote)
-        if notes.object != text:
-            notes.object = text
+            if key.startswith("two_vehicle_"):
+                self._update_variant_note(self.panes[f"variant_note_{key[len('two_vehicle_'):]}"], vnote)
+        self._set_text(notes, text)
 
-    def _update_variant_note(self, text):
-        note = self.panes["variant_note"]
+    def _update_variant_note(self, note, text):
         note.alert_type = "warning" if self.scenario.variant == "printed" else "info"
         label = "**Printed eq (24), as in the paper.** " if self.scenario.variant == "printed" else ""
         if note.object != label + text:
             note.object = label + text
 
     def _update_table(self):
-        data = F.critical_speed_data(self.scenario)
-        text = F.table_html(data)
-        if self.panes["table"].object != text:
-            self.panes["table"].object = text
+        self._set_text(self.panes["table"], lambda: F.table_html(F.critical_speed_data(self.scenario)))
 
     def _update_control_notes(self):
         c = self.coach
@@ -471,42 +522,40 @@ class RolloverDashboard(pn.viewable.Viewer):
         notes["preset"] = src + (f". Assumed — {assumed}" if assumed else "") + f". g = {c.g:g} m/s²."
         for key, pane in self._notes.items():
             text = f'<div class="rv-ctl-note">{html.escape(notes.get(key, ""))}</div>' if notes.get(key) else ""
-            if pane.object != text:
-                pane.object = text
+            self._set_text(pane, text)
 
-    def _active_lazy(self):
-        return LAZY_TABS.get(self.tabs.active)
-
-    def _schedule_lazy(self):
-        name = self._active_lazy()
-        if name is None:
+    def _schedule_deferred(self):
+        if not any(v in DEFERRED_VIEWS for v in TAB_VIEWS[self.tabs.active]):
             return
         if _in_server():
-            if not self._lazy_scheduled:
-                self._lazy_scheduled = True
-                pn.state.curdoc.add_next_tick_callback(self._run_lazy)
+            if not self._deferred_scheduled:
+                self._deferred_scheduled = True
+                pn.state.curdoc.add_next_tick_callback(self._run_deferred)
         else:
-            self._update_lazy(name)
+            self._run_deferred()
 
-    def _run_lazy(self):
-        self._lazy_scheduled = False
-        name = self._active_lazy()
-        if name is not None and self._lazy_stale.get(name):
-            self._update_lazy(name)
-
-    def _update_lazy(self, name):
+    def _run_deferred(self):
+        self._deferred_scheduled = False
         with pn.io.hold():
-            if name == "s32":
-                for update, pane in ((self._update_v2, "notes_v2_vs_h"), (self._update_motion, "motion_info")):
-                    try:
-                        update()
-                    except Exception as exc:  # noqa: BLE001 - a §3.2 model failure must not break the page
-                        self.panes[pane].object = _notes_html([], f"§3.2 model error: {type(exc).__name__}: {exc}")
-            elif name == "paper":
-                text = paper_check_html(self.scenario)
-                if self.panes["paper_check"].object != text:
-                    self.panes["paper_check"].object = text
-        self._lazy_stale[name] = False
+            for view in TAB_VIEWS[self.tabs.active]:
+                if self._stale.get(view):
+                    self._update_view(view)
+
+    def _update_view(self, view):
+        """Recompute one view: a curve family key, "s32" (V2 vs H and the motion) or "paper"."""
+        if view in F.CURVE_KEYS:
+            self._update_curve(view)
+        elif view == "s32":
+            for update, pane in ((self._update_v2, "notes_v2_vs_h"), (self._update_motion, "motion_info")):
+                try:
+                    update()
+                except Exception as exc:  # noqa: BLE001 - a §3.2 model failure must not break the page
+                    self.panes[pane].object = _notes_html([], f"§3.2 model error: {type(exc).__name__}: {exc}")
+        elif view == "paper":
+            text = paper_check_html(self.scenario)
+            if self.panes["paper_check"].object != text:
+                self.panes["paper_check"].object = text
+        self._stale[view] = False
 
     def _update_v2(self):
         data = F.v2_vs_h_data(self.scenario)

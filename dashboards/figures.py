@@ -136,8 +136,8 @@ def curve_notes(label, dt, status):
     return f"{label}: " + "; ".join(parts) + "."
 
 
-def _curve(key, label, solution, color, *, dash="solid", width=2.0, current=False, group=None):
-    return dict(key=key, label=label, k=np.asarray(solution.value, dtype=float),
+def _curve(key, label, solution, color, *, dash="solid", width=2.0, current=False, group=None, name=None):
+    return dict(key=key, label=label, name=name or label, k=np.asarray(solution.value, dtype=float),
                 status=np.asarray(solution.status, dtype=np.int8), color=color, dash=dash, width=width,
                 current=current, group=group)
 
@@ -159,7 +159,7 @@ def _coincidence_note(dt, curves):
 
 
 def _family(title, y_label, dt, curves, highlight, lines=(), notes=(), x_label="collision duration Δt [s]",
-            variant_note=None):
+            variant_note=None, short_title=None):
     current = next(c for c in curves if c["key"] == highlight)
     all_notes = ([variant_note] if variant_note else []) + list(notes)
     same = _coincidence_note(dt, curves)
@@ -169,8 +169,8 @@ def _family(title, y_label, dt, curves, highlight, lines=(), notes=(), x_label="
         n = curve_notes(c["label"], dt, c["status"])
         if n:
             all_notes.append(n)
-    return dict(title=title, x_label=x_label, y_label=y_label, dt=np.asarray(dt, dtype=float),
-                curves=list(curves), highlight=highlight, lines=list(lines),
+    return dict(title=title, short_title=short_title or title, x_label=x_label, y_label=y_label,
+                dt=np.asarray(dt, dtype=float), curves=list(curves), highlight=highlight, lines=list(lines),
                 bands=status_bands(dt, current["status"]), notes=all_notes, variant_note=variant_note)
 
 
@@ -194,16 +194,18 @@ def obstacle_vy0_data(scenario):
                              scenario.obstacle_curve(lateral_speed=float(from_kmh(v)), durations=dt),
                              FAMILY_COLORS[i], width=1.6))
     v_now = float(to_kmh(scenario.lateral_speed))
-    curves.append(_curve("current", f"current V_y0 = {v_now:.1f} km/h", scenario.obstacle_curve(durations=dt),
-                         CURRENT_COLOR, width=3.0, current=True))
+    curves.append(_curve("current", "current V_y0 (slider)", scenario.obstacle_curve(durations=dt),
+                         CURRENT_COLOR, width=3.0, current=True, name=f"current V_y0 = {v_now:.1f} km/h"))
     ssf = coach.ssf
-    lines = [dict(key="tipping", label=f"static tipping k = T/(2H_g) = {ssf:.3f}", y=ssf,
+    lines = [dict(key="tipping", label="static tipping k = T/(2H_g)", y=ssf, name=f"T/(2H_g) = {ssf:.3f}",
                   color="#555555", dash="dashed")]
     notes = [f"Above the current curve (k_G above the critical force for that Δt) the coach rolls 90°. "
              f"V_y0 above CVS = {float(to_kmh(scenario.critical_speeds()['CVS'])):.2f} km/h carries enough "
              f"energy alone: then short impacts always roll the coach."]
-    return _family("§2.1 obstacle: critical k_G vs Δt, V_y0 family (Figs 2–5)",
-                   "critical force k_G = F_Tf/(m g) [-]", dt, curves, "current", lines, notes)
+    return _family(f"§2.1 obstacle: critical k_G vs Δt, V_y0 family (Figs 2–5) and current V_y0 = {v_now:.1f} km/h, "
+                   f"T/(2H_g) = {ssf:.3f}",
+                   "critical force k_G = F_Tf/(m g) [-]", dt, curves, "current", lines, notes,
+                   short_title="§2.1 obstacle: critical k_G vs Δt, V_y0 family (Figs 2–5) and the current V_y0")
 
 
 def obstacle_hg_data(scenario):
@@ -218,14 +220,16 @@ def obstacle_hg_data(scenario):
         nominal = factor == 1.0
         key = "current" if nominal else f"hg_{factor:g}"
         pct = "nominal" if nominal else f"{(factor - 1) * 100:+.0f} %"
-        curves.append(_curve(key, f"H_g = {hg:.4g} m ({pct})",
+        curves.append(_curve(key, f"H_g {pct}" if not nominal else "nominal H_g (slider)",
                              scenario.obstacle_curve(cg_height=hg, durations=dt), color,
-                             width=3.0 if nominal else 1.6, current=nominal))
+                             width=3.0 if nominal else 1.6, current=nominal, name=f"H_g = {hg:.4g} m ({pct})"))
         ssf = float(static_stability_factor(coach.track, hg))
-        lines.append(dict(key=f"tipping_{factor:g}", label=f"T/(2H_g) = {ssf:.3f} ({pct})",
+        lines.append(dict(key=f"tipping_{factor:g}", label=f"T/(2H_g), H_g {pct}", name=f"T/(2H_g) = {ssf:.3f} ({pct})",
                           y=ssf, color=color, dash="dashed" if nominal else "dotted"))
-    return _family(f"§2.1 obstacle: H_g family at V_y0 = {v_now:.1f} km/h (Figs 6–8)",
-                   "critical force k_G = F_Tf/(m g) [-]", dt, curves, "current", lines)
+    hgs = " / ".join(f"{coach.cg_height * f:.4g}" for f in paper.PAPER_HG_FAMILY_FACTORS)
+    return _family(f"§2.1 obstacle: H_g family (−20 % / nominal / +20 %: {hgs} m) at V_y0 = {v_now:.1f} km/h (Figs 6–8)",
+                   "critical force k_G = F_Tf/(m g) [-]", dt, curves, "current", lines,
+                   short_title="§2.1 obstacle: H_g −20 % / nominal / +20 % at the current V_y0 (Figs 6–8)")
 
 
 def variant_note(scenario):
@@ -253,13 +257,15 @@ def two_vehicle_data(scenario, component):
                              scenario.two_vehicle_curve(component, lateral_speed=float(from_kmh(v)), durations=dt),
                              FAMILY_COLORS[i], width=1.6))
     v_now = float(to_kmh(scenario.lateral_speed))
-    curves.append(_curve("current", f"current V_y0 = {v_now:.1f} km/h",
-                         scenario.two_vehicle_curve(component, durations=dt), CURRENT_COLOR, width=3.0, current=True))
+    curves.append(_curve("current", "current V_y0 (slider)", scenario.two_vehicle_curve(component, durations=dt),
+                         CURRENT_COLOR, width=3.0, current=True, name=f"current V_y0 = {v_now:.1f} km/h"))
     figs = "Figs 14–17" if component == "y" else "Figs 10–13"
     force = "F_Ty" if component == "y" else "F_Tz"
-    return _family(f"§2.2 two vehicles: critical {sym} ({other} = 0) vs Δt, V_y0 family ({figs}), "
-                   f"{scenario.variant}", f"critical force {sym} = {force}/(m g) [-]", dt, curves, "current",
-                   variant_note=variant_note(scenario))
+    return _family(f"§2.2 two vehicles: critical {sym} ({other} = 0) vs Δt, V_y0 family ({figs}) and current "
+                   f"V_y0 = {v_now:.1f} km/h, {scenario.variant}", f"critical force {sym} = {force}/(m g) [-]", dt, curves,
+                   "current", variant_note=variant_note(scenario),
+                   short_title=f"§2.2 two vehicles: critical {sym} ({other} = 0) vs Δt, V_y0 family ({figs}), "
+                               f"{scenario.variant}")
 
 
 def two_vehicle_hp_data(scenario):
@@ -273,17 +279,21 @@ def two_vehicle_hp_data(scenario):
     entries.append((hp_now, CURRENT_COLOR, True))
     for hp, color, current in entries:
         tag = "current" if current else f"hp_{hp:g}"
-        name = f"current H_p = {hp:.3g} m" if current else f"H_p = {hp:g} m"
+        name = "current H_p (slider)" if current else f"H_p = {hp:g} m"
         for comp, dash in (("y", "solid"), ("z", "dashed")):
             sol = scenario.two_vehicle_curve(comp, impact_height=hp, durations=dt)
             key = tag if comp == "y" else f"{tag}_z"
             curves.append(_curve(key, f"k_G{comp}, {name}", sol, color, dash=dash,
-                                 width=3.0 if current else 1.6, current=current, group=tag))
+                                 width=3.0 if current else 1.6, current=current, group=tag,
+                                 name=f"k_G{comp}, H_p = {hp:.3g} m"))
     notes = ["k_Gz (dashed) does not depend on H_p: the vertical force acts at the lever arm T whatever "
              "the height of the contact."]
-    return _family(f"§2.2 two vehicles: H_p family at V_y0 = {v_now:.1f} km/h (Figs 18–20), {scenario.variant}",
+    return _family(f"§2.2 two vehicles: H_p family 0.6/0.8/1.0 m and current H_p = {hp_now:.3g} m at "
+                   f"V_y0 = {v_now:.1f} km/h (Figs 18–20), {scenario.variant}",
                    "critical force k_Gy (solid), k_Gz (dashed) [-]", dt, curves, "current", notes=notes,
-                   variant_note=variant_note(scenario))
+                   variant_note=variant_note(scenario),
+                   short_title=f"§2.2 two vehicles: H_p family 0.6/0.8/1.0 m and the current H_p at the current V_y0 "
+                               f"(Figs 18–20), {scenario.variant}")
 
 
 def model_180():
@@ -510,21 +520,56 @@ def _new_figure(title, x_label, y_label, *, log_x, log_y, output_backend, height
     )
     fig.title.text_font_size = "12px"
     fig.toolbar.logo = None
+    # Plain tick labels (0.001, 0.01, ...) instead of superscripted powers of ten: BokehJS lays
+    # those out as rich text on every repaint, which costs several ms per figure.
+    if log_x:
+        fig.xaxis.formatter = models.LogTickFormatter(min_exponent=5)
+    if log_y:
+        fig.yaxis.formatter = models.LogTickFormatter(min_exponent=5)
     return fig
+
+
+_LINK_JS = """
+for (const m of cb_obj.document.all_models) {
+  if (m.tags != null && m.tags.includes(TAG)) { m.visible = cb_obj.visible; }
+}
+"""
+_link_counter = [0]
+
+
+def _legend_item(fig, label, method, fields, real, **style):
+    """A LegendItem drawn from a proxy renderer with an empty, never-changing source.
+
+    BokehJS re-renders a legend's HTML whenever anything its items reference changes, transitively;
+    a legend pointing at the live renderers rebuilds itself (and forces a style recalculation) on
+    every data update. The proxy keeps the legend static; clicking it toggles the real renderer(s),
+    found by tag, so the link references no live model (it also works in static HTML exports).
+    """
+    models, _ = _bokeh()
+    src = models.ColumnDataSource({f: [] for f in fields})
+    proxy = getattr(fig, method)(*fields, source=src, **style)
+    _link_counter[0] += 1
+    tag = f"rv-legend-{_link_counter[0]}"
+    for r in (real if isinstance(real, (list, tuple)) else [real]):
+        r.tags = list(r.tags) + [tag]
+    proxy.js_on_change("visible", models.CustomJS(code=_LINK_JS.replace("TAG", repr(tag))))
+    return models.LegendItem(label=_value(label), renderers=[proxy])
 
 
 class CurveFigure:
     """A k–Δt family figure whose data updates in place (one ColumnDataSource per curve).
 
-    ``sources`` maps ``"<figure key>:<curve key>"`` (also the sources' Bokeh ``name``) to the curve
-    sources (columns ``dt``, ``k``); ``"<key>:rollover"``, ``"<key>:band_<status>"`` and
-    ``"<key>:line_<line key>"`` are the shading, the no-force bands and the reference lines.
+    ``sources`` maps each curve key to its source (Bokeh ``name`` ``"<figure key>:<curve key>"``,
+    columns ``dt``, ``k``; the highlighted curve's source also has ``top`` and draws the "rollover"
+    shading above it, ``sources["rollover"]``); ``band_<status>`` and ``line_<line key>`` are the
+    no-force bands (``x0``, ``x1``) and the reference lines (names ``"<key>:band_<status>"``, ...).
     :meth:`update` sends only the columns that changed, so zoom and pan survive an update.
     """
 
-    def __init__(self, key, data, *, log_x=True, log_y=True, output_backend="canvas", height=380):
+    def __init__(self, key, data, *, log_x=True, log_y=True, output_backend="canvas", height=380, short_title=False):
         models, _ = _bokeh()
         self.key = key
+        self._title_key = "short_title" if short_title else "title"
         self.log_y = log_y
         self.fig = fig = _new_figure(data["title"], data["x_label"], data["y_label"], log_x=log_x, log_y=log_y,
                                      output_backend=output_backend, height=height, name=key)
@@ -534,33 +579,39 @@ class CurveFigure:
         # no-force bands (behind everything)
         for st, style in BAND_STYLE.items():
             src = models.ColumnDataSource(dict(x0=[], x1=[]), name=f"{key}:band_{st}")
-            r = fig.vstrip(x0="x0", x1="x1", source=src, fill_color=style["color"], fill_alpha=style["alpha"],
-                           line_alpha=0)
+            look = dict(fill_color=style["color"], fill_alpha=style["alpha"], line_alpha=0)
+            r = fig.vstrip(x0="x0", x1="x1", source=src, **look)
             self.sources[f"band_{st}"] = src
-            self._items[f"band_{st}"] = models.LegendItem(label=_value(style["label"]), renderers=[r])
-        # rollover region above the highlighted curve
+            self._items[f"band_{st}"] = _legend_item(fig, style["label"], "vstrip", ("x0", "x1"), r, **look)
+        # rollover region above the highlighted curve: drawn from the highlighted curve's own source
+        # (one data change per update instead of two)
         top = 1e6 if log_y else 1e3
         hl = next(c for c in data["curves"] if c["key"] == data["highlight"])
-        src = models.ColumnDataSource(dict(dt=dt, k=hl["k"], top=np.full(dt.size, top)), name=f"{key}:rollover")
-        r = fig.varea(x="dt", y1="k", y2="top", source=src, fill_color=ROLLOVER_FILL, fill_alpha=0.10)
-        self.sources["rollover"] = src
-        self._items["rollover"] = models.LegendItem(label=_value("rollover (above the current curve)"), renderers=[r])
+        self._highlight = data["highlight"]
+        hl_src = models.ColumnDataSource(dict(dt=dt, k=hl["k"], top=np.full(dt.size, top)),
+                                         name=f"{key}:{data['highlight']}")
+        look = dict(fill_color=ROLLOVER_FILL, fill_alpha=0.10)
+        r = fig.varea(x="dt", y1="k", y2="top", source=hl_src, **look)
+        self.sources["rollover"] = hl_src
+        self._items["rollover"] = _legend_item(fig, "rollover (above the current curve)", "varea", ("x", "y1", "y2"),
+                                               r, **look)
         for line in data["lines"]:
             src = models.ColumnDataSource(dict(dt=[dt[0], dt[-1]], k=[line["y"], line["y"]]), name=f"{key}:line_{line['key']}")
-            r = fig.line("dt", "k", source=src, line_color=line["color"], line_dash=line["dash"], line_width=1.5,
-                         name=line["label"])
+            look = dict(line_color=line["color"], line_dash=line["dash"], line_width=1.5)
+            r = fig.line("dt", "k", source=src, name=line.get("name", line["label"]), **look)
             self.sources[f"line_{line['key']}"] = src
-            self._items[f"line_{line['key']}"] = models.LegendItem(label=_value(line["label"]), renderers=[r])
+            self._items[f"line_{line['key']}"] = _legend_item(fig, line["label"], "line", ("x", "y"), r, **look)
             curve_renderers.append(r)
         self._curve_renderers = {}
         for c in data["curves"]:
-            src = models.ColumnDataSource(dict(dt=dt, k=c["k"]), name=f"{key}:{c['key']}")
-            r = fig.line("dt", "k", source=src, line_color=c["color"], line_width=c["width"],
-                         line_dash=c["dash"], name=c["label"])
+            src = hl_src if c["key"] == self._highlight else models.ColumnDataSource(dict(dt=dt, k=c["k"]),
+                                                                                      name=f"{key}:{c['key']}")
+            look = dict(line_color=c["color"], line_width=c["width"], line_dash=c["dash"])
+            r = fig.line("dt", "k", source=src, name=c.get("name", c["label"]), **look)
             self.sources[c["key"]] = src
             self._curve_renderers[c["key"]] = r
             curve_renderers.append(r)
-            self._items[c["key"]] = models.LegendItem(label=_value(c["label"]), renderers=[r])
+            self._items[c["key"]] = _legend_item(fig, c["label"], "line", ("x", "y"), r, **look)
         order = [c["key"] for c in data["curves"]] + [f"line_{ln['key']}" for ln in data["lines"]] + \
             ["rollover"] + [f"band_{st}" for st in BAND_STYLE]
         items = [self._items[k] for k in order]
@@ -594,26 +645,25 @@ class CurveFigure:
         if data.get("error"):
             return
         fig, dt = self.fig, data["dt"]
-        if fig.title.text != data["title"]:
-            fig.title.text = data["title"]
+        title = data.get(self._title_key, data["title"])
+        if fig.title.text != title:
+            fig.title.text = title
         dt_changed = force or not _same(self.sources[data["curves"][0]["key"]].data["dt"], dt)
+        top = 1e6 if self.log_y else 1e3
         for c in data["curves"]:
             src = self.sources[c["key"]]
             if dt_changed:
-                src.data = dict(dt=dt, k=c["k"])
+                cols = dict(dt=dt, k=c["k"])
+                if c["key"] == self._highlight:
+                    cols["top"] = np.full(dt.size, top)
+                src.data = cols
             else:
                 self._set(src, k=c["k"])
             item, r = self._items[c["key"]], self._curve_renderers[c["key"]]
             if _label(item) != c["label"]:
                 item.label = _value(c["label"])
-                r.name = c["label"]
-        hl = next(c for c in data["curves"] if c["key"] == data["highlight"])
-        top = 1e6 if self.log_y else 1e3
-        src = self.sources["rollover"]
-        if dt_changed:
-            src.data = dict(dt=dt, k=hl["k"], top=np.full(dt.size, top))
-        else:
-            self._set(src, k=hl["k"])
+            if r.name != c.get("name", c["label"]):
+                r.name = c.get("name", c["label"])
         for line in data["lines"]:
             self._set(self.sources[f"line_{line['key']}"], dt=np.array([dt[0], dt[-1]]),
                       k=np.array([line["y"], line["y"]], dtype=float))
@@ -624,9 +674,7 @@ class CurveFigure:
             bands = [b for b in data["bands"] if b["status"] == st]
             self._set(self.sources[f"band_{st}"], x0=np.array([b["x0"] for b in bands], dtype=float),
                       x1=np.array([b["x1"] for b in bands], dtype=float))
-            item = self._items[f"band_{st}"]
-            if item.visible != bool(bands):
-                item.visible = bool(bands)
+            # (the legend keeps both band entries: toggling an item re-renders the whole legend)
 
 
 def _value(text):
@@ -658,26 +706,29 @@ class V2Figure:
                                      output_backend=output_backend, height=height, name="v2_vs_h")
         self.sources, self._items = {}, {}
         src = models.ColumnDataSource(dict(x0=[], x1=[]), name="v2_vs_h:bands")
-        rb = fig.vstrip(x0="x0", x1="x1", source=src, fill_color=BAND_STYLE[OUTSIDE_MODEL]["color"],
-                        fill_alpha=0.22, line_alpha=0)
+        look = dict(fill_color=BAND_STYLE[OUTSIDE_MODEL]["color"], fill_alpha=0.22, line_alpha=0)
+        rb = fig.vstrip(x0="x0", x1="x1", source=src, **look)
         self.sources["bands"] = src
-        self._items["bands"] = models.LegendItem(label=_value("no 180° rollover possible"), renderers=[rb])
+        self._items["bands"] = _legend_item(fig, "no 180° rollover possible", "vstrip", ("x0", "x1"), rb, **look)
         src = models.ColumnDataSource(dict(h=[], v2=[]), name="v2_vs_h:curve")
-        rc = fig.line("h", "v2", source=src, line_color=CURRENT_COLOR, line_width=2.5, name="V2(H)")
+        look = dict(line_color=CURRENT_COLOR, line_width=2.5)
+        rc = fig.line("h", "v2", source=src, name="V2(H)", **look)
         self.sources["curve"] = src
-        self._items["curve"] = models.LegendItem(label=_value("V2 (ours, eqs 32–46 corrected)"), renderers=[rc])
+        self._items["curve"] = _legend_item(fig, "V2 (ours, eqs 32–46 corrected)", "line", ("x", "y"), rc, **look)
         renderers = [rc]
         for key in ("cvs", "paper", "vy0"):
             line = next(ln for ln in data["lines"] if ln["key"] == key)
             s = models.ColumnDataSource(dict(h=[], v2=[]), name=f"v2_vs_h:line_{key}")
-            r = fig.line("h", "v2", source=s, line_color=line["color"], line_dash=line["dash"], line_width=1.5)
+            look = dict(line_color=line["color"], line_dash=line["dash"], line_width=1.5)
+            r = fig.line("h", "v2", source=s, **look)
             self.sources[f"line_{key}"] = s
-            self._items[f"line_{key}"] = models.LegendItem(label=_value(line["label"]), renderers=[r])
+            self._items[f"line_{key}"] = _legend_item(fig, line["label"], "line", ("x", "y"), r, **look)
             renderers.append(r)
         src = models.ColumnDataSource(dict(h=[], v2=[]), name="v2_vs_h:current")
-        rp = fig.scatter("h", "v2", source=src, size=10, color=ROLLOVER_FILL, name="current H")
+        look = dict(size=10, color=ROLLOVER_FILL)
+        rp = fig.scatter("h", "v2", source=src, name="current H", **look)
         self.sources["current"] = src
-        self._items["current"] = models.LegendItem(label=_value("current H"), renderers=[rp])
+        self._items["current"] = _legend_item(fig, "current H", "scatter", ("x", "y"), rp, **look)
         renderers.append(rp)
         fig.x_range.renderers = renderers
         fig.y_range.renderers = renderers
@@ -709,7 +760,8 @@ class V2Figure:
                          v2=np.array([cur] if np.isfinite(cur) else []))
         CurveFigure._set(self.sources["bands"], x0=np.array([b["x0"] for b in data["bands"]], dtype=float),
                          x1=np.array([b["x1"] for b in data["bands"]], dtype=float))
-        self._items["bands"].visible = bool(data["bands"])
+        if self._items["bands"].visible != bool(data["bands"]):
+            self._items["bands"].visible = bool(data["bands"])
 
 
 class MotionFigure:
@@ -740,16 +792,18 @@ label.text = `t = ${frames.data.t[i].toFixed(3)} s · roll ${frames.data.roll_de
         self.body = models.ColumnDataSource(dict(y=[], z=[]), name="motion:body")
         self.cg = models.ColumnDataSource(dict(y=[], z=[]), name="motion:cg")
         self.pivot = models.ColumnDataSource(dict(y=[], z=[]), name="motion:pivot")
-        fig.line("y", "z", source=self.ground, line_color="#444444", line_width=2, legend_label="ground")
-        fig.line("cg_y", "cg_z", source=self.frames, line_color="#9467bd", line_dash="dashed",
-                 legend_label="CG path")
-        fig.patch("y", "z", source=self.body, fill_color="#aec7e8", fill_alpha=0.8, line_color="#1f77b4",
-                  line_width=2, legend_label="body cross-section")
-        fig.scatter("y", "z", source=self.pivot, marker="triangle", size=12, color="#ff7f0e",
-                    legend_label="trip point A")
-        fig.scatter("y", "z", source=self.cg, size=9, color=ROLLOVER_FILL, legend_label="CG")
-        fig.legend.location = "top_left"
-        fig.legend.label_text_font_size = "11px"
+        items = []
+        for label, method, fields, src, look in (
+                ("ground", "line", ("y", "z"), self.ground, dict(line_color="#444444", line_width=2)),
+                ("CG path", "line", ("cg_y", "cg_z"), self.frames, dict(line_color="#9467bd", line_dash="dashed")),
+                ("body cross-section", "patch", ("y", "z"), self.body,
+                 dict(fill_color="#aec7e8", fill_alpha=0.8, line_color="#1f77b4", line_width=2)),
+                ("trip point A", "scatter", ("y", "z"), self.pivot, dict(marker="triangle", size=12, color="#ff7f0e")),
+                ("CG", "scatter", ("y", "z"), self.cg, dict(size=9, color=ROLLOVER_FILL))):
+            r = getattr(fig, method)(*fields, source=src, **look)
+            items.append(_legend_item(fig, label, method, ("x", "y"), r, **look))
+        fig.add_layout(models.Legend(items=items, location="top_left", label_text_font_size="11px",
+                                     click_policy="hide"))
         self.label = models.Label(x=10, y=10, x_units="screen", y_units="screen", text="", text_font_size="12px")
         fig.add_layout(self.label)
         self.update(data)
@@ -804,10 +858,14 @@ label.text = `t = ${frames.data.t[i].toFixed(3)} s · roll ${frames.data.roll_de
                                code=self.FRAME_JS)
 
 
-def build_figure(key, data, *, log_x=True, output_backend="canvas"):
-    """The figure object (with ``.figure`` and ``.update(data)``) for one family key."""
+def build_figure(key, data, *, log_x=True, output_backend="canvas", short_title=False):
+    """The figure object (with ``.figure`` and ``.update(data)``) for one family key.
+
+    ``short_title`` keeps the curve figures' titles free of slider values (the dashboard: a title
+    change costs a re-layout in the browser); static exports keep the full titles.
+    """
     if key in CURVE_KEYS:
-        return CurveFigure(key, data, log_x=log_x, output_backend=output_backend)
+        return CurveFigure(key, data, log_x=log_x, output_backend=output_backend, short_title=short_title)
     if key == "v2_vs_h":
         return V2Figure(data, output_backend=output_backend)
     if key == "motion":

@@ -1,0 +1,160 @@
+"""Latency from a slider input to the changed plot data in the page, dashboard vs a trivial Panel app.
+
+Serves ``app.py`` and a trivial Panel app (one slider driving one Bokeh line) from one
+``panel serve`` process, drives both in headless Chromium (Debian's /usr/bin/chromium through
+Playwright) and, per sample, sets the slider's Bokeh model value in the page (what a drag does),
+then waits for the target ColumnDataSource's ``data`` to change and for the next animation frame
+to be painted. Prints median and p95 per configuration, the dashboard with the Canvas and with
+the WebGL backend (``?backend=``), and the ratio to the trivial app. No asserts.
+
+    python benchmarks/bench_dashboard_latency.py [--samples 40] [--port 0]
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import socket
+import statistics
+import subprocess
+import sys
+import tempfile
+import textwrap
+import time
+import urllib.request
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+CHROMIUM = os.environ.get("ROLLOVER_CHROMIUM", "/usr/bin/chromium")
+CHROMIUM_ARGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+                 "--disable-background-networking", "--disable-component-update", "--disable-sync"]
+
+TRIVIAL_APP = textwrap.dedent('''
+    """A trivial Panel app: one slider drives one Bokeh line (the benchmark's baseline)."""
+    import panel as pn
+    from bokeh.models import ColumnDataSource
+    from bokeh.plotting import figure
+
+    pn.extension()
+    source = ColumnDataSource(dict(x=[0.0, 1.0], y=[0.0, 1.0]), name="trivial:line")
+    fig = figure(height=300, width=500, output_backend="canvas")
+    fig.line("x", "y", source=source)
+    slider = pn.widgets.FloatSlider(label="a [-]", start=0.0, end=60.0, step=0.1, value=15.0,
+                                    css_classes=["rv-w-lateral_speed"])
+    slider.param.watch(lambda e: setattr(source, "data", dict(x=[0.0, 1.0], y=[0.0, e.new])), "value")
+    pn.Column(slider, pn.pane.Bokeh(fig)).servable()
+''')
+
+# One sample: set the slider model's value, resolve when the source's data changed and a frame was painted.
+MEASURE_JS = """
+async ({cls, source, values, gap}) => {
+  const doc = Bokeh.documents[0];
+  const slider = [...doc.all_models].find(m => m.css_classes && m.css_classes.includes(cls));
+  const src = doc.get_model_by_name(source);
+  const frame = () => new Promise(r => requestAnimationFrame(() => setTimeout(r, 0)));
+  const sleep = ms => new Promise(r => setTimeout(r, ms));
+  const out = [];
+  for (const v of values) {
+    await sleep(gap);
+    const changed = new Promise(resolve => {
+      const sig = src.properties.data.change;
+      const slot = () => { sig.disconnect(slot); resolve(); };
+      sig.connect(slot);
+    });
+    const t0 = performance.now();
+    slider.value = v;
+    await changed;
+    const t1 = performance.now();
+    await frame();
+    out.push([performance.now() - t0, t1 - t0]);
+  }
+  return out;
+}
+"""
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def wait_http(url, timeout=60.0):
+    end = time.time() + timeout
+    while time.time() < end:
+        try:
+            urllib.request.urlopen(url, timeout=2).read()
+            return
+        except Exception:  # noqa: BLE001 - not up yet
+            time.sleep(0.2)
+    raise RuntimeError(f"server did not answer at {url}")
+
+
+def percentile(xs, q):
+    xs = sorted(xs)
+    k = (len(xs) - 1) * q
+    lo, hi = int(k), min(int(k) + 1, len(xs) - 1)
+    return xs[lo] + (xs[hi] - xs[lo]) * (k - lo)
+
+
+def measure(page, url, ready_source, samples, gap):
+    page.goto(url)
+    page.wait_for_function(f"() => window.Bokeh && Bokeh.documents.length > 0 && "
+                           f"Bokeh.documents[0].get_model_by_name('{ready_source}') != null", timeout=60000)
+    page.wait_for_timeout(1500)
+    values = [15.0 + (5.0 + 0.1 * i) * (1 if i % 2 else -1) * 0.5 for i in range(samples + 3)]
+    times = page.evaluate(MEASURE_JS, dict(cls="rv-w-lateral_speed", source=ready_source, values=values, gap=gap))
+    return [t[0] for t in times[3:]]  # the first inputs warm up the JIT and the server's caches
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--samples", type=int, default=40)
+    ap.add_argument("--gap", type=float, default=500.0,
+                    help="idle time between inputs [ms] (longer than the dashboard's 250 ms text delay)")
+    ap.add_argument("--port", type=int, default=0)
+    args = ap.parse_args(argv)
+    from playwright.sync_api import sync_playwright
+
+    port = args.port or free_port()
+    with tempfile.TemporaryDirectory() as tmp:
+        trivial = Path(tmp) / "trivial.py"
+        trivial.write_text(TRIVIAL_APP, encoding="utf-8")
+        cmd = [sys.executable, "-m", "panel", "serve", str(ROOT / "app.py"), str(trivial), "--port", str(port),
+               "--address", "127.0.0.1", f"--allow-websocket-origin=127.0.0.1:{port}"]
+        server = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        try:
+            base = f"http://127.0.0.1:{port}"
+            wait_http(f"{base}/trivial")
+            configs = [("trivial Panel app (canvas)", f"{base}/trivial", "trivial:line"),
+                       ("dashboard, canvas", f"{base}/app?backend=canvas", "obstacle_vy0:current"),
+                       ("dashboard, webgl", f"{base}/app?backend=webgl", "obstacle_vy0:current")]
+            results = {}
+            with sync_playwright() as pw:
+                browser = pw.chromium.launch(executable_path=CHROMIUM, headless=True, args=CHROMIUM_ARGS)
+                try:
+                    for name, url, src in configs:
+                        page = browser.new_page(viewport={"width": 1400, "height": 1000})
+                        results[name] = measure(page, url, src, args.samples, args.gap)
+                        page.close()
+                finally:
+                    browser.close()
+        finally:
+            server.terminate()
+            try:
+                server.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                server.kill()
+
+    base_med = statistics.median(results[configs[0][0]])
+    print(f"slider input -> changed plot data painted, {args.samples} samples each, {args.gap:g} ms apart")
+    print(f"{'configuration':32s} {'median [ms]':>12s} {'p95 [ms]':>10s} {'ratio':>7s}")
+    for name, times in results.items():
+        med = statistics.median(times)
+        print(f"{name:32s} {med:12.1f} {percentile(times, 0.95):10.1f} {med / base_med:7.2f}")
+    canvas = statistics.median(results["dashboard, canvas"])
+    print(f"dashboard (default canvas backend) / trivial: {canvas / base_med:.2f}x (goal <= 1.3x)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
