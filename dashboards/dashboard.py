@@ -286,7 +286,11 @@ class RolloverDashboard(pn.viewable.Viewer):
         for key in F.CURVE_KEYS:
             self.figures[key] = F.build_figure(key, self._data(key) or self._empty_curve(key), log_x=self.log_x,
                                                output_backend=backend, short_title=True)
-        self.figures["v2_vs_h"] = F.V2Figure(_empty_v2(s), output_backend=backend)
+        try:
+            v2_data = F.v2_vs_h_data(s)
+        except Exception:  # noqa: BLE001 - shown as a message once the view updates
+            v2_data = _empty_v2(s)
+        self.figures["v2_vs_h"] = F.V2Figure(v2_data, output_backend=backend)
         self.figures["motion"] = F.MotionFigure(_empty_motion(), output_backend=backend)
         p = self.panes
         for key in F.FIGURE_KEYS:

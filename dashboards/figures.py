@@ -199,9 +199,12 @@ def obstacle_vy0_data(scenario):
     ssf = coach.ssf
     lines = [dict(key="tipping", label="static tipping k = T/(2H_g)", y=ssf, name=f"T/(2H_g) = {ssf:.3f}",
                   color="#555555", dash="dashed")]
+    try:
+        cvs = f"CVS = {float(to_kmh(scenario.critical_speeds()['CVS'])):.2f} km/h"
+    except ValueError:  # e.g. a curb as high as the CG: no CVS, the §2.1 model still applies
+        cvs = "CVS"
     notes = [f"Above the current curve (k_G above the critical force for that Δt) the coach rolls 90°. "
-             f"V_y0 above CVS = {float(to_kmh(scenario.critical_speeds()['CVS'])):.2f} km/h carries enough "
-             f"energy alone: then short impacts always roll the coach."]
+             f"V_y0 above {cvs} carries enough energy alone: then short impacts always roll the coach."]
     return _family(f"§2.1 obstacle: critical k_G vs Δt, V_y0 family (Figs 2–5) and current V_y0 = {v_now:.1f} km/h, "
                    f"T/(2H_g) = {ssf:.3f}",
                    "critical force k_G = F_Tf/(m g) [-]", dt, curves, "current", lines, notes,
@@ -546,7 +549,8 @@ def _legend_item(fig, label, method, fields, real, **style):
     found by tag, so the link references no live model (it also works in static HTML exports).
     """
     models, _ = _bokeh()
-    src = models.ColumnDataSource({f: [] for f in fields})
+    # one NaN row: nothing is drawn in the plot, but the legend has a row to draw its glyph from
+    src = models.ColumnDataSource({f: [float("nan")] for f in fields})
     proxy = getattr(fig, method)(*fields, source=src, **style)
     _link_counter[0] += 1
     tag = f"rv-legend-{_link_counter[0]}"
@@ -802,8 +806,7 @@ label.text = `t = ${frames.data.t[i].toFixed(3)} s · roll ${frames.data.roll_de
                 ("CG", "scatter", ("y", "z"), self.cg, dict(size=9, color=ROLLOVER_FILL))):
             r = getattr(fig, method)(*fields, source=src, **look)
             items.append(_legend_item(fig, label, method, ("x", "y"), r, **look))
-        fig.add_layout(models.Legend(items=items, location="top_left", label_text_font_size="11px",
-                                     click_policy="hide"))
+        fig.add_layout(models.Legend(items=items, label_text_font_size="11px", click_policy="hide"), "right")
         self.label = models.Label(x=10, y=10, x_units="screen", y_units="screen", text="", text_font_size="12px")
         fig.add_layout(self.label)
         self.update(data)
@@ -836,7 +839,7 @@ label.text = `t = ${frames.data.t[i].toFixed(3)} s · roll ${frames.data.roll_de
         zs = np.concatenate([np.asarray(p) for p in data["poly_z"]] + [np.asarray(data["cg_z"])])
         if ys.size:
             pad = 0.5
-            self.fig.x_range.start, self.fig.x_range.end = float(np.nanmin(ys)) - pad, float(np.nanmax(ys)) + pad
+            self.fig.x_range.start, self.fig.x_range.end = float(np.nanmin(ys)) - pad, float(np.nanmax(ys)) + 3 * pad
             self.fig.y_range.start, self.fig.y_range.end = min(-0.3, float(np.nanmin(zs)) - pad), float(np.nanmax(zs)) + pad
         self.set_frame(0)
 

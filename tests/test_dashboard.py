@@ -1,0 +1,324 @@
+"""The dashboard without a browser: set parameters or widgets, assert on the plotted data and the table.
+
+The dashboard holds no physics, so every plotted array must equal what :class:`rollover.Scenario`
+computes for the same parameters; these tests check that the wiring (widgets -> model -> Bokeh
+sources and HTML) is right, that hidden tabs catch up when opened, and that invalid combinations
+produce a message instead of an exception.
+"""
+from __future__ import annotations
+
+import math
+import re
+
+import numpy as np
+import pytest
+
+from dashboards import create_dashboard
+from dashboards import figures as F
+from dashboards.dashboard import SLIDERS, TAB_NAMES, TAB_VIEWS
+from rollover import ALWAYS_ROLLS, OUTSIDE_MODEL, Scenario, from_kmh, paper, presets, to_kmh
+
+
+@pytest.fixture
+def dash():
+    return create_dashboard()
+
+
+def k_of(dash, key, curve="current"):
+    return np.asarray(dash.figures[key].sources[curve].data["k"], dtype=float)
+
+
+def same(a, b):
+    return np.array_equal(np.asarray(a, dtype=float), np.asarray(b, dtype=float), equal_nan=True)
+
+
+def table_kmh(dash, key):
+    """The 'Ours [km/h]' cell of a table row, as a float."""
+    html = dash.panes["table"].object
+    row = re.search(rf'<tr data-key="{key}">(.*?)</tr>', html).group(1)
+    return float(re.search(r'rv-kmh">([^<]*)<', row).group(1))
+
+
+def open_tab(dash, view):
+    dash.tabs.active = next(i for i, views in TAB_VIEWS.items() if view in views)
+
+
+# ---- construction -------------------------------------------------------------------------------
+def test_initial_plots_are_the_scenario_curves(dash):
+    s = Scenario()
+    assert same(k_of(dash, "obstacle_vy0"), s.obstacle_curve().value)
+    for v in paper.PAPER_VY0_FAMILY_KMH:
+        assert same(k_of(dash, "obstacle_vy0", f"vy0_{v:g}"), s.obstacle_curve(lateral_speed=float(from_kmh(v))).value)
+    assert same(k_of(dash, "two_vehicle_y"), s.two_vehicle_curve("y").value)
+    assert same(k_of(dash, "two_vehicle_z"), s.two_vehicle_curve("z").value)
+    assert same(k_of(dash, "two_vehicle_hp", "hp_0.6"), s.two_vehicle_curve("y", impact_height=0.6).value)
+    assert same(k_of(dash, "two_vehicle_hp", "hp_0.6_z"), s.two_vehicle_curve("z", impact_height=0.6).value)
+    assert same(dash.figures["obstacle_vy0"].sources["current"].data["dt"], s.durations())
+    # the static tipping line k = T/(2 H_g)
+    line = dash.figures["obstacle_vy0"].sources["line_tipping"].data["k"]
+    assert np.allclose(line, s.coach.ssf)
+
+
+def test_widgets_have_units_and_km_h(dash):
+    for key, spec in SLIDERS.items():
+        assert re.search(r"\[.+\]", dash.widgets[key].label), key
+    assert dash.widgets["lateral_speed"].label.endswith("[km/h]")
+    assert dash.widgets["lateral_speed"].value == pytest.approx(15.0)
+    assert dash.scenario.lateral_speed == pytest.approx(15.0 / 3.6)
+
+
+def test_first_preset_is_the_paper_coach(dash):
+    assert list(dash.widgets["preset"].options)[0] == presets.PAPER_PRESET == dash.preset
+
+
+# ---- the six required sliders ---------------------------------------------------------------------
+def test_vy0_slider_moves_the_current_curves_not_the_family(dash):
+    before_family = k_of(dash, "obstacle_vy0", "vy0_10").copy()
+    dash.widgets["lateral_speed"].value = 30.0
+    assert dash.scenario.lateral_speed == pytest.approx(30.0 / 3.6)
+    s = Scenario(lateral_speed=float(from_kmh(30.0)))
+    assert same(k_of(dash, "obstacle_vy0"), s.obstacle_curve().value)
+    assert same(k_of(dash, "obstacle_vy0", "vy0_10"), before_family)
+    # above CVS short impacts always roll: the band is shaded and ends at the model's minimum duration
+    bands = dash.figures["obstacle_vy0"].sources[f"band_{ALWAYS_ROLLS}"].data
+    assert len(bands["x0"]) == 1 and bands["x0"][0] == pytest.approx(s.duration_min)
+    t_min = s.obstacle_min_duration()
+    dt = s.durations()
+    i = np.searchsorted(dt, t_min)
+    assert dt[i - 1] <= bands["x1"][0] <= dt[i]
+    # the outcome at V_y0 follows (the table text follows after the plots, here at once)
+    assert "stays upright" not in dash.panes["table"].object
+
+
+def test_vy0_slider_updates_hidden_tabs_when_opened(dash):
+    dash.widgets["lateral_speed"].value = 25.0
+    s = Scenario(lateral_speed=float(from_kmh(25.0)), variant="energy-consistent")
+    dash.scenario.variant = "energy-consistent"
+    assert dash.widgets["variant"].value == "energy-consistent"
+    open_tab(dash, "two_vehicle_y")
+    assert same(k_of(dash, "two_vehicle_y"), s.two_vehicle_curve("y").value)
+    open_tab(dash, "two_vehicle_hp")
+    assert same(k_of(dash, "two_vehicle_hp"), s.two_vehicle_curve("y").value)
+    assert same(k_of(dash, "two_vehicle_hp", "current_z"), s.two_vehicle_curve("z").value)
+
+
+@pytest.mark.parametrize("key, value", [("mass", 15000.0), ("track", 2.3), ("cg_height", 1.3)])
+def test_coach_sliders_change_curves_and_table(dash, key, value):
+    before = k_of(dash, "obstacle_vy0").copy()
+    cvs_before = table_kmh(dash, "CVS")
+    dash.widgets[key].value = value
+    assert getattr(dash.coach, key) == value
+    s = Scenario()
+    setattr(s.coach, key, value)
+    assert same(k_of(dash, "obstacle_vy0"), s.obstacle_curve().value)
+    assert not same(k_of(dash, "obstacle_vy0"), before)
+    cvs = next(r for r in s.critical_speed_table() if r["key"] == "CVS")["speed_km_h"]
+    assert table_kmh(dash, "CVS") == pytest.approx(cvs, rel=1e-4)
+    assert table_kmh(dash, "CVS") != pytest.approx(cvs_before, rel=1e-6)
+
+
+def test_hg_slider_moves_the_hg_family_and_its_tipping_lines(dash):
+    open_tab(dash, "obstacle_hg")
+    dash.widgets["cg_height"].value = 1.2
+    s = Scenario()
+    s.coach.cg_height = 1.2
+    for factor in paper.PAPER_HG_FAMILY_FACTORS:
+        key = "current" if factor == 1.0 else f"hg_{factor:g}"
+        assert same(k_of(dash, "obstacle_hg", key), s.obstacle_curve(cg_height=1.2 * factor).value)
+    assert np.allclose(dash.figures["obstacle_hg"].sources["line_tipping_1"].data["k"], s.coach.ssf)
+
+
+def test_hp_slider_changes_k_gy_only(dash):
+    open_tab(dash, "two_vehicle_hp")
+    kz_before = k_of(dash, "two_vehicle_hp", "current_z").copy()
+    ky_before = k_of(dash, "two_vehicle_hp").copy()
+    cvs_before = table_kmh(dash, "CVS")
+    dash.widgets["impact_height"].value = 1.4
+    assert dash.coach.impact_height == 1.4
+    s = Scenario()
+    s.coach.impact_height = 1.4
+    assert same(k_of(dash, "two_vehicle_hp"), s.two_vehicle_curve("y").value)
+    assert not same(k_of(dash, "two_vehicle_hp"), ky_before)
+    assert same(k_of(dash, "two_vehicle_hp", "current_z"), kz_before)  # k_Gz does not depend on H_p
+    assert table_kmh(dash, "CVS") == cvs_before
+
+
+def test_k1_slider_acts_only_when_inertia_comes_from_k1(dash):
+    before = k_of(dash, "obstacle_vy0").copy()
+    dash.widgets["k1"].value = 0.9
+    assert same(k_of(dash, "obstacle_vy0"), before)  # measured I_xx: k1 unused ...
+    assert "Unused while I_xx is measured" in dash._notes["k1"].object  # ... and the page says why
+    dash.widgets["inertia_source"].value = "k1"
+    assert dash.coach.inertia_source == "k1"
+    s = Scenario()
+    s.coach.param.update(k1=0.9, inertia_source="k1")
+    assert same(k_of(dash, "obstacle_vy0"), s.obstacle_curve().value)
+    assert not same(k_of(dash, "obstacle_vy0"), before)
+    assert "Mass cancels" in dash._notes["mass"].object
+    cvs = next(r for r in s.critical_speed_table() if r["key"] == "CVS")["speed_km_h"]
+    assert table_kmh(dash, "CVS") == pytest.approx(cvs, rel=1e-4)
+    # with I_xx from k1 the mass cancels: the curves stay put
+    k = k_of(dash, "obstacle_vy0").copy()
+    dash.widgets["mass"].value = 20000.0
+    assert same(k_of(dash, "obstacle_vy0"), k)
+
+
+# ---- table, notes, messages -------------------------------------------------------------------------
+def test_table_has_paper_values_and_explanations(dash):
+    html = dash.panes["table"].object
+    for row in Scenario().critical_speed_table():
+        assert f'data-key="{row["key"]}"' in html
+        assert table_kmh(dash, row["key"]) == pytest.approx(row["speed_km_h"], rel=1e-4)
+        if row["paper_km_h"] is not None:
+            assert f"{row['paper_km_h']:.6g}" in html
+    assert "70.0311" in html and "73.8491" in html
+    assert "data-outcome" in html and "stays upright" in html  # 15 km/h < CVS
+
+
+def test_printed_variant_carries_the_eq24_note(dash):
+    for k in ("y", "z", "hp"):
+        assert "dimensionally inconsistent" in dash.panes[f"variant_note_{k}"].object
+    dash.scenario.variant = "rigid-pivot"
+    open_tab(dash, "two_vehicle_y")
+    assert "drop out" in dash.panes["variant_note_y"].object
+    assert "dimensionally inconsistent" not in dash.panes["variant_note_y"].object
+
+
+def test_no_force_stretches_are_explained(dash):
+    notes = dash.panes["notes_obstacle_vy0"].object
+    assert "outside the model" in notes and "every impact rolls" in notes
+    outside = dash.figures["obstacle_vy0"].sources[f"band_{OUTSIDE_MODEL}"].data
+    assert len(outside["x0"]) == 1 and outside["x1"][0] == pytest.approx(1.0)
+
+
+@pytest.mark.parametrize("key, value, param", [("body_height", 0.9, "body_height"),
+                                               ("impact_height", 4.0, "impact_height"),
+                                               ("trip_height", 0.5, None)])
+def test_invalid_combinations_show_a_message(dash, key, value, param):
+    if key == "impact_height":
+        dash.widgets["body_height"].value = 3.0
+    if key == "trip_height":
+        dash.widgets["cg_height"].value = 0.45
+        param = "trip_height"
+    dash.widgets[key].value = value
+    check = dash.panes["check"]
+    assert check.visible and param in check.object and "Invalid combination" in check.object
+    # the §2.1 plots still follow the sliders, the rest says why it cannot
+    dash.widgets["lateral_speed"].value = 22.0
+    s = Scenario()
+    s.coach.param.update(**{k: getattr(dash.coach, k) for k in ("cg_height", "body_height", "impact_height",
+                                                              "trip_height")})
+    s.lateral_speed = float(from_kmh(22.0))
+    assert same(k_of(dash, "obstacle_vy0"), s.obstacle_curve().value)
+    open_tab(dash, "s32")
+    assert "rv-error" in dash.panes["notes_v2_vs_h"].object or "rv-note" in dash.panes["motion_info"].object
+    dash.reset()
+    assert not dash.panes["check"].visible
+
+
+def test_presets_and_reset(dash):
+    dash.widgets["preset"].value = "Paper coach on a 15 cm curb"
+    assert dash.coach.trip_height == 0.15
+    assert dash.widgets["trip_height"].value == 0.15
+    assert "curb" in dash._notes["preset"].object
+    dash.widgets["lateral_speed"].value = 40.0
+    dash.widgets["mass"].value = 5000.0
+    dash.reset()
+    assert dash.preset == presets.PAPER_PRESET
+    assert dash.coach.trip_height == 0.0 and dash.coach.mass == 10138.0
+    assert dash.widgets["lateral_speed"].value == pytest.approx(15.0)
+    assert same(k_of(dash, "obstacle_vy0"), Scenario().obstacle_curve().value)
+
+
+def test_duration_range_and_log_axis(dash):
+    dash.widgets["duration_min"].value = 0.01
+    dash.widgets["duration_max"].value = 2.0
+    dt = dash.figures["obstacle_vy0"].sources["current"].data["dt"]
+    assert dt[0] == pytest.approx(0.01) and dt[-1] == pytest.approx(2.0)
+    assert type(dash.figures["obstacle_vy0"].figure.x_scale).__name__ == "LogScale"
+    dash.log_x = False
+    fig = dash.figures["obstacle_vy0"].figure
+    assert type(fig.x_scale).__name__ == "LinearScale"
+    assert dash.panes["obstacle_vy0"].object is fig
+
+
+def test_two_dashboards_are_independent():
+    a, b = create_dashboard(), create_dashboard()
+    a.widgets["lateral_speed"].value = 35.0
+    a.widgets["mass"].value = 20000.0
+    assert b.scenario.lateral_speed == pytest.approx(15.0 / 3.6) and b.coach.mass == 10138.0
+    assert same(k_of(b, "obstacle_vy0"), Scenario().obstacle_curve().value)
+    assert a.coach is not b.coach
+
+
+def test_motion_view_and_v2(dash):
+    open_tab(dash, "s32")
+    data = F.motion_data(dash.scenario)
+    if not data["available"]:
+        pytest.skip(data["reason"])
+    mf = dash.figures["motion"]
+    assert mf.n_frames == len(data["t"]) and dash.widgets["player"].end == mf.n_frames - 1
+    assert "stays upright" in dash.panes["motion_info"].object
+    dash.widgets["lateral_speed"].value = 55.0
+    assert "on its roof (180°)" in dash.panes["motion_info"].object
+    mf.set_frame(mf.n_frames - 1)
+    assert len(mf.body.data["y"]) == 4
+    v2 = dash.figures["v2_vs_h"].sources["curve"].data["v2"]
+    assert np.isfinite(v2).any()
+    cur = dash.figures["v2_vs_h"].sources["current"].data
+    row = next(r for r in dash.scenario.critical_speed_table() if r["key"] == "V2")
+    assert cur["v2"][0] == pytest.approx(row["speed_km_h"], rel=1e-6)
+
+
+def test_paper_check_tab(dash):
+    open_tab(dash, "paper")
+    html = dash.panes["paper_check"].object
+    from rollover.paper_check import paper_check
+    for f in paper_check(dash.scenario):
+        assert f'data-key="{f.key}"' in html
+
+
+def test_report_button_when_the_report_exists(dash):
+    try:
+        from dashboards.report import report_html  # noqa: F401
+    except ImportError:
+        assert dash.panes["report"] is None
+        return
+    button = dash.panes["report"]
+    assert button.filename.endswith(".html")
+    text = button.callback().read().decode("utf-8")
+    assert text.lstrip().lower().startswith("<!doctype html")
+
+
+# ---- figure builders (shared with the HTML report) ---------------------------------------------------
+def test_figure_data_and_static_figures_cover_every_family():
+    s = Scenario()
+    data = F.figure_data(s)
+    assert set(data) == set(F.FIGURE_KEYS)
+    for key in F.CURVE_KEYS:
+        d = data[key]
+        assert {"title", "x_label", "y_label", "dt", "curves", "bands", "lines", "notes"} <= set(d)
+        assert any(c["current"] for c in d["curves"])
+        for c in d["curves"]:
+            assert c["k"].shape == d["dt"].shape and c["status"].shape == d["dt"].shape
+    from bokeh.embed import file_html
+    from bokeh.layouts import column
+    from bokeh.resources import INLINE
+
+    figs = F.static_figures(s)
+    assert set(figs) == set(F.FIGURE_KEYS)
+    html = file_html(column(*figs.values()), INLINE, "static figures")
+    assert "obstacle_vy0:current" in html
+
+
+def test_status_bands_are_half_way_on_the_log_scale():
+    dt = np.geomspace(1e-3, 1.0, 7)
+    status = np.array([1, 1, 0, 0, 0, 2, 2])
+    b = F.status_bands(dt, status)
+    assert [x["status"] for x in b] == [ALWAYS_ROLLS, OUTSIDE_MODEL]
+    assert b[0]["x1"] == pytest.approx(math.sqrt(dt[1] * dt[2]))
+    assert b[1]["x0"] == pytest.approx(math.sqrt(dt[4] * dt[5])) and b[1]["x1"] == dt[-1]
+
+
+def test_every_tab_has_a_name():
+    assert len(TAB_NAMES) == len(TAB_VIEWS)
