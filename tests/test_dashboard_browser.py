@@ -1,0 +1,286 @@
+"""The served dashboard in a real browser: ``panel serve app.py`` on localhost, driven in Debian's Chromium.
+
+One server for the module (started as a subprocess, killed at the end, its log kept to check that
+nothing was logged as a traceback). The tests read the plotted data straight from the page's Bokeh
+document (``window.Bokeh.documents[0]``, sources named ``"<figure>:<curve>"``) and the table from
+its HTML, after dragging the real slider handles with the mouse.
+"""
+from __future__ import annotations
+
+import socket
+import subprocess
+import sys
+import time
+import urllib.request
+from pathlib import Path
+
+import pytest
+
+pytestmark = pytest.mark.browser
+
+ROOT = Path(__file__).resolve().parent.parent
+SOURCE_JS = """(name) => {
+  const doc = Bokeh.documents[0];
+  const s = doc.get_model_by_name(name);
+  return s == null ? null : Array.from(s.data.k, x => Number.isFinite(x) ? x : null);
+}"""
+SLIDER_JS = """(cls) => {
+  const doc = Bokeh.documents[0];
+  const m = [...doc.all_models].find(m => m.css_classes && m.css_classes.includes(cls) && 'value' in m);
+  return m == null ? null : m.value;
+}"""
+MODEL_JS = """(cls) => {
+  const doc = Bokeh.documents[0];
+  const m = [...doc.all_models].find(m => m.css_classes && m.css_classes.includes(cls));
+  return m == null ? null : {visible: m.visible, text: m.text == null ? null : String(m.text)};
+}"""
+READY_JS = ("() => window.Bokeh && Bokeh.documents.length > 0 && "
+            "Bokeh.documents[0].get_model_by_name('obstacle_vy0:current') != null")
+
+
+def _free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@pytest.fixture(scope="module")
+def server(tmp_path_factory):
+    """``panel serve app.py`` on a free localhost port; yields (base URL, log path)."""
+    port = _free_port()
+    log = tmp_path_factory.mktemp("panel") / "serve.log"
+    with open(log, "w") as out:
+        proc = subprocess.Popen(
+            [sys.executable, "-m", "panel", "serve", "app.py", "--port", str(port), "--address", "127.0.0.1",
+             f"--allow-websocket-origin=127.0.0.1:{port}"],
+            cwd=ROOT, stdout=out, stderr=subprocess.STDOUT)
+    base = f"http://127.0.0.1:{port}"
+    try:
+        deadline = time.time() + 60
+        while True:
+            try:
+                urllib.request.urlopen(f"{base}/app", timeout=5).read()
+                break
+            except Exception:  # noqa: BLE001 - not up yet
+                if proc.poll() is not None or time.time() > deadline:
+                    raise RuntimeError(f"panel serve did not start: {log.read_text()[-2000:]}")
+                time.sleep(0.3)
+        yield base, log
+    finally:
+        proc.terminate()
+        try:
+            proc.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+
+
+class Session:
+    """One browser context on the app, recording every request and console message."""
+
+    def __init__(self, browser, base):
+        self.base = base
+        self.context = browser.new_context(viewport={"width": 1400, "height": 1000})
+        self.page = self.context.new_page()
+        self.requests, self.console, self.errors = [], [], []
+        self.page.on("request", lambda r: self.requests.append(r.url))
+        self.page.on("console", lambda m: self.console.append((m.type, m.text)))
+        self.page.on("pageerror", lambda e: self.errors.append(str(e)))
+        self.page.goto(f"{base}/app")
+        self.page.wait_for_function(READY_JS, timeout=60000)
+        self.page.wait_for_timeout(500)
+
+    def close(self):
+        self.context.close()
+
+    def source(self, name):
+        return self.page.evaluate(SOURCE_JS, name)
+
+    def slider(self, key):
+        return self.page.evaluate(SLIDER_JS, f"rv-w-{key}")
+
+    def model(self, cls):
+        """``visible`` and ``text`` of the Bokeh model carrying a CSS class (a pane's model)."""
+        return self.page.evaluate(MODEL_JS, cls)
+
+    def table_cell(self, key, cls="rv-kmh"):
+        return self.page.locator(f'.rv-table tr[data-key="{key}"] .{cls}').inner_text()
+
+    def outcome(self):
+        return self.page.locator(".rv-table ~ .rv-outcome [data-outcome]").inner_text()
+
+    def drag(self, key, dx):
+        """Drag a slider's handle by ``dx`` pixels with the mouse (a real drag, several moves).
+
+        Waits first for the text that follows a change (the notes, 250 ms later) to settle, since
+        it can move the sidebar's sliders; tries a second time if the handle was missed.
+        """
+        before = self.slider(key)
+        for _ in range(2):
+            self.page.wait_for_timeout(400)
+            handle = self.page.locator(f".rv-w-{key} .noUi-handle").first
+            handle.scroll_into_view_if_needed()
+            box = handle.bounding_box()
+            x, y = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
+            self.page.mouse.move(x, y)
+            self.page.mouse.down()
+            self.page.mouse.move(x + dx, y, steps=6)
+            self.page.mouse.up()
+            try:
+                self.wait(lambda: self.slider(key) != before, f"slider {key} did not move", timeout=3.0)
+                break
+            except AssertionError:
+                continue
+        self.wait(lambda: self.slider(key) != before, f"slider {key} did not move", timeout=1.0)
+        return before, self.slider(key)
+
+    def open_tab(self, name):
+        self.page.locator(".bk-tab", has_text=name).first.click()
+
+    def wait(self, cond, message, timeout=15.0):
+        end = time.time() + timeout
+        while time.time() < end:
+            if cond():
+                return
+            time.sleep(0.1)
+        raise AssertionError(message)
+
+    def external_requests(self):
+        local = (self.base + "/", "blob:", "data:")
+        return [u for u in self.requests if not u.startswith(local)]
+
+    def console_errors(self):
+        return [t for kind, t in self.console if kind == "error"] + self.errors
+
+
+@pytest.fixture(scope="module")
+def session(browser, server):
+    s = Session(browser, server[0])
+    yield s
+    s.close()
+
+
+def test_page_loads_offline_without_errors(session, artifacts_dir):
+    assert session.requests, "no request was recorded"
+    assert session.external_requests() == []
+    assert session.console_errors() == []
+    assert session.slider("lateral_speed") == pytest.approx(15.0)
+    assert float(session.table_cell("CVS")) == pytest.approx(16.685, abs=1e-3)
+    assert session.table_cell("CVS1", "rv-paper") == "70.0311"
+    # the equations render with Panel's own KaTeX, no CDN
+    session.open_tab("Equations")
+    session.wait(lambda: session.page.locator(".katex").count() > 10, "KaTeX did not render the equations")
+    session.open_tab("Paper check")
+    session.wait(lambda: session.page.locator(".rv-finding").count() >= 5, "no paper-check findings")
+    session.open_tab("§2.1 k_G: V_y0 family")
+    session.page.wait_for_timeout(300)
+    assert session.external_requests() == [] and session.console_errors() == []
+
+
+def test_vy0_slider_moves_the_curve_and_the_outcome(session):
+    before = session.source("obstacle_vy0:current")
+    family = session.source("obstacle_vy0:vy0_10")
+    _, v = session.drag("lateral_speed", 60)
+    assert v > 17.0  # above CVS = 16.7 km/h
+    session.wait(lambda: session.source("obstacle_vy0:current") != before, "k_G curve did not change")
+    assert session.source("obstacle_vy0:vy0_10") == family  # the paper's family stays
+    session.wait(lambda: "on its side" in session.outcome(), f"outcome did not change: {session.outcome()}")
+    assert float(session.table_cell("CVS")) == pytest.approx(16.685, abs=1e-3)  # V_y0 moves no critical speed
+
+
+@pytest.mark.parametrize("key", ["mass", "track", "cg_height"])
+def test_coach_sliders_move_curves_and_table(session, key):
+    before = session.source("obstacle_vy0:current")
+    cvs = session.table_cell("CVS")
+    session.drag(key, 40)
+    session.wait(lambda: session.source("obstacle_vy0:current") != before, f"{key}: the k_G curve did not change")
+    session.wait(lambda: session.table_cell("CVS") != cvs, f"{key}: CVS in the table did not change")
+
+
+def test_hp_slider_moves_k_gy_not_the_table(session):
+    session.open_tab("§2.2 H_p family")
+    session.wait(lambda: session.source("two_vehicle_hp:current") is not None, "H_p figure not shown")
+    ky, kz = session.source("two_vehicle_hp:current"), session.source("two_vehicle_hp:current_z")
+    cvs = session.table_cell("CVS")
+    session.drag("impact_height", 50)
+    session.wait(lambda: session.source("two_vehicle_hp:current") != ky, "k_Gy did not follow H_p")
+    assert session.source("two_vehicle_hp:current_z") == kz  # k_Gz does not depend on H_p
+    assert session.table_cell("CVS") == cvs
+    session.open_tab("§2.1 k_G: V_y0 family")
+
+
+def test_k1_slider_after_switching_the_inertia_source(session):
+    before = session.source("obstacle_vy0:current")
+    session.page.locator(".rv-w-inertia_source button", has_text="I_xx from k").first.click()
+    session.wait(lambda: session.source("obstacle_vy0:current") != before, "inertia source had no effect")
+    before, cvs = session.source("obstacle_vy0:current"), session.table_cell("CVS")
+    session.drag("k1", 40)
+    session.wait(lambda: session.source("obstacle_vy0:current") != before, "k1: the k_G curve did not change")
+    session.wait(lambda: session.table_cell("CVS") != cvs, "k1: CVS did not change")
+    assert "Mass cancels" in session.page.locator(".rv-note-mass .rv-ctl-note").inner_text()
+
+
+def test_zoom_survives_an_update(session):
+    page = session.page
+    plot = page.locator(".rv-main canvas").first
+    plot.scroll_into_view_if_needed()
+    page.locator(".bk-tool-icon-wheel-zoom").first.click()
+    box = plot.bounding_box()
+    page.mouse.move(box["x"] + box["width"] * 0.35, box["y"] + box["height"] * 0.5)
+    page.mouse.wheel(0, -400)
+    page.wait_for_timeout(500)
+    ranges = """() => { const f = Bokeh.documents[0].get_model_by_name('obstacle_vy0');
+                        return [f.x_range.start, f.x_range.end, f.y_range.start, f.y_range.end]; }"""
+    zoomed = page.evaluate(ranges)
+    before = session.source("obstacle_vy0:current")
+    session.drag("lateral_speed", -30)
+    session.wait(lambda: session.source("obstacle_vy0:current") != before, "no update")
+    page.wait_for_timeout(300)
+    assert page.evaluate(ranges) == pytest.approx(zoomed)
+
+
+def test_invalid_combination_shows_a_message(session):
+    alert = session.page.locator(".rv-check")
+    session.drag("body_height", -400)  # to H = 0.5 m < H_g
+    session.wait(lambda: alert.is_visible() and "body_height must be" in session.model("rv-check")["text"],
+                 "no invalid-combination message")
+    assert "Invalid combination" in session.model("rv-check")["text"]
+    before = session.source("obstacle_vy0:current")
+    session.drag("lateral_speed", 30)  # the app keeps working
+    session.wait(lambda: session.source("obstacle_vy0:current") != before, "the app stopped updating")
+    session.page.locator(".rv-w-reset button").first.click()
+    session.wait(lambda: not alert.is_visible(), "the message did not go away after the reset")
+    assert session.console_errors() == []
+
+
+def test_two_sessions_do_not_affect_each_other(browser, server, session):
+    other = Session(browser, server[0])
+    try:
+        mine = session.source("obstacle_vy0:current")
+        theirs, speed = other.source("obstacle_vy0:current"), other.slider("lateral_speed")
+        session.drag("lateral_speed", 80)
+        session.wait(lambda: session.source("obstacle_vy0:current") != mine, "no update in the first session")
+        other.page.wait_for_timeout(800)
+        assert other.source("obstacle_vy0:current") == theirs
+        assert other.slider("lateral_speed") == speed
+        mass = session.slider("mass")
+        other.drag("mass", 60)
+        session.page.wait_for_timeout(500)
+        assert session.slider("mass") == mass
+        assert other.external_requests() == [] and other.console_errors() == []
+    finally:
+        other.close()
+
+
+def test_screenshot(session, artifacts_dir):
+    session.page.locator(".rv-w-reset button").first.click()
+    session.page.locator(".bk-tool-icon-reset").first.click()  # undo the zoom of the zoom test
+    session.page.wait_for_timeout(800)
+    path = artifacts_dir / "dashboard-browser-test.png"
+    session.page.screenshot(path=str(path), full_page=True)
+    assert path.stat().st_size > 10_000
+
+
+def test_no_traceback_in_the_server_log(session, server):
+    assert session.external_requests() == [] and session.console_errors() == []
+    log = server[1].read_text()
+    assert "Traceback" not in log and "ERROR" not in log, log[-3000:]
