@@ -592,7 +592,7 @@ class CurveFigure:
         top = 1e6 if log_y else 1e3
         hl = next(c for c in data["curves"] if c["key"] == data["highlight"])
         self._highlight = data["highlight"]
-        hl_src = models.ColumnDataSource(dict(dt=dt, k=hl["k"], top=np.full(dt.size, top)),
+        hl_src = models.ColumnDataSource(dict(dt=dt, k=hl["k"], top=_top(hl["k"], top)),
                                          name=f"{key}:{data['highlight']}")
         look = dict(fill_color=ROLLOVER_FILL, fill_alpha=0.10)
         r = fig.varea(x="dt", y1="k", y2="top", source=hl_src, **look)
@@ -656,13 +656,13 @@ class CurveFigure:
         top = 1e6 if self.log_y else 1e3
         for c in data["curves"]:
             src = self.sources[c["key"]]
+            cols = dict(k=c["k"])
+            if c["key"] == self._highlight:
+                cols["top"] = _top(c["k"], top)
             if dt_changed:
-                cols = dict(dt=dt, k=c["k"])
-                if c["key"] == self._highlight:
-                    cols["top"] = np.full(dt.size, top)
-                src.data = cols
+                src.data = dict(dt=dt, **cols)
             else:
-                self._set(src, k=c["k"])
+                self._set(src, **cols)
             item, r = self._items[c["key"]], self._curve_renderers[c["key"]]
             if _label(item) != c["label"]:
                 item.label = _value(c["label"])
@@ -679,6 +679,12 @@ class CurveFigure:
             self._set(self.sources[f"band_{st}"], x0=np.array([b["x0"] for b in bands], dtype=float),
                       x1=np.array([b["x1"] for b in bands], dtype=float))
             # (the legend keeps both band entries: toggling an item re-renders the whole legend)
+
+
+def _top(k, top):
+    """Upper edge of the "rollover" shading: ``top`` where the curve exists, NaN where it does not
+    (both edges NaN, so BokehJS breaks the area there instead of bridging the gap)."""
+    return np.where(np.isfinite(k), top, np.nan)
 
 
 def _value(text):

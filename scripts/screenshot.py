@@ -1,0 +1,74 @@
+"""Take the README screenshot of the dashboard: ``python scripts/screenshot.py [-o assets/dashboard.png]``.
+
+Serves ``app.py`` with ``panel serve`` on a free localhost port, opens it in headless Chromium
+(Debian's /usr/bin/chromium through Playwright), optionally moves V_y0 (``--vy0`` km/h, set on the
+slider's Bokeh model as a drag would) and opens a tab (``--tab``), then saves a PNG.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import socket
+import subprocess
+import sys
+import time
+import urllib.request
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+CHROMIUM = os.environ.get("ROLLOVER_CHROMIUM", "/usr/bin/chromium")
+CHROMIUM_ARGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+                 "--disable-background-networking", "--disable-component-update", "--disable-sync"]
+SET_SLIDER_JS = """([cls, value]) => {
+  const m = [...Bokeh.documents[0].all_models].find(m => m.css_classes && m.css_classes.includes(cls));
+  m.value = value;
+}"""
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("-o", "--output", default=str(ROOT / "assets" / "dashboard.png"))
+    ap.add_argument("--vy0", type=float, default=20.0, help="lateral speed to show [km/h] (default 20)")
+    ap.add_argument("--tab", default=None, help="text of the tab to open (default: the first)")
+    ap.add_argument("--width", type=int, default=1400)
+    ap.add_argument("--height", type=int, default=1000)
+    args = ap.parse_args(argv)
+    from playwright.sync_api import sync_playwright
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    server = subprocess.Popen(
+        [sys.executable, "-m", "panel", "serve", "app.py", "--port", str(port), "--address", "127.0.0.1",
+         f"--allow-websocket-origin=127.0.0.1:{port}"], cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        url = f"http://127.0.0.1:{port}/app"
+        for _ in range(200):
+            try:
+                urllib.request.urlopen(url, timeout=5).read()
+                break
+            except Exception:  # noqa: BLE001 - not up yet
+                time.sleep(0.3)
+        with sync_playwright() as pw:
+            browser = pw.chromium.launch(executable_path=CHROMIUM, headless=True, args=CHROMIUM_ARGS)
+            page = browser.new_page(viewport={"width": args.width, "height": args.height})
+            page.goto(url)
+            page.wait_for_function("() => window.Bokeh && Bokeh.documents.length > 0 && "
+                                   "Bokeh.documents[0].get_model_by_name('obstacle_vy0:current') != null",
+                                   timeout=60000)
+            page.evaluate(SET_SLIDER_JS, ["rv-w-lateral_speed", args.vy0])
+            if args.tab:
+                page.locator(".bk-tab", has_text=args.tab).first.click()
+            page.wait_for_timeout(1500)
+            Path(args.output).parent.mkdir(parents=True, exist_ok=True)
+            page.screenshot(path=args.output, full_page=False)
+            browser.close()
+    finally:
+        server.terminate()
+        server.wait(timeout=10)
+    print(f"wrote {args.output}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
