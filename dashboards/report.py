@@ -322,6 +322,7 @@ def report_html(scenario, *, title=None, preset=None):
     str
         One HTML document with every script and style inline; it makes no network request.
     """
+    from bokeh.core.templates import CSS_RESOURCES, JS_RESOURCES
     from bokeh.document import Document
     from bokeh.embed import components
     from bokeh.embed.bundle import bundle_for_objs_and_resources
@@ -346,7 +347,11 @@ def report_html(scenario, *, title=None, preset=None):
         for model in models.values():
             doc.add_root(model)
     script, divs = components(models)
-    bokeh_js, bokeh_css = bundle_for_objs_and_resources(list(models.values()), INLINE)
+    bundle = bundle_for_objs_and_resources(list(models.values()), INLINE)
+    # Only the inline parts: once Panel extensions are loaded in this process (the dashboard, a
+    # notebook), Bokeh bundles also list their server-relative files, which a standalone file can't load.
+    bokeh_js = JS_RESOURCES.render(js_raw=bundle.js_raw, js_files=[])
+    bokeh_css = CSS_RESOURCES.render(css_raw=bundle.css_raw, css_files=[])
     record = run_record(scenario, preset_name)
     findings = paper_findings(scenario)
 

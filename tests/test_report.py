@@ -240,3 +240,16 @@ def test_report_motion_frames_play_offline(browser, report_file):
         assert errors == [] and aborted == []
     finally:
         page.close()
+
+
+def test_report_stays_self_contained_after_the_dashboard_loaded_panel_extensions():
+    """Panel's extensions (KaTeX, ES-module shims) join every Bokeh bundle once loaded in the process;
+    the report must still reference no file."""
+    import re
+
+    from dashboards.dashboard import create_dashboard
+
+    create_dashboard()
+    text = report_html(Scenario())
+    assert not re.search(r"<script[^>]+\bsrc\s*=", text, re.IGNORECASE)
+    assert not re.search(r"<link[^>]+\bhref\s*=", text, re.IGNORECASE)
