@@ -4,8 +4,12 @@ Serves ``app.py`` and a trivial Panel app (one slider driving one Bokeh line) fr
 ``panel serve`` process, drives both in headless Chromium (Debian's /usr/bin/chromium through
 Playwright) and, per sample, sets the slider's Bokeh model value in the page (what a drag does),
 then waits for the target ColumnDataSource's ``data`` to change and for the next animation frame
-to be painted. Prints median and p95 per configuration, the dashboard with the Canvas and with
-the WebGL backend (``?backend=``), and the ratio to the trivial app. No asserts.
+to be painted. The configurations (the trivial app, the dashboard with the Canvas and with the
+WebGL backend, ``?backend=``) are measured in interleaved rounds of 10 samples. Prints median and
+p95 per configuration and the ratio to the trivial app. No asserts.
+
+The dashboard's table and notes follow 250 ms after the last slider change (the plots first), so
+the inputs are ``--gap`` 500 ms apart and each sample measures the plot path alone.
 
     python benchmarks/bench_dashboard_latency.py [--samples 40] [--port 0]
 """
@@ -96,14 +100,19 @@ def percentile(xs, q):
     return xs[lo] + (xs[hi] - xs[lo]) * (k - lo)
 
 
-def measure(page, url, ready_source, samples, gap):
+def open_app(page, url, ready_source):
     page.goto(url)
     page.wait_for_function(f"() => window.Bokeh && Bokeh.documents.length > 0 && "
                            f"Bokeh.documents[0].get_model_by_name('{ready_source}') != null", timeout=60000)
     page.wait_for_timeout(1500)
-    values = [15.0 + (5.0 + 0.1 * i) * (1 if i % 2 else -1) * 0.5 for i in range(samples + 3)]
+    # warm up the JIT and the server's caches
+    page.evaluate(MEASURE_JS, dict(cls="rv-w-lateral_speed", source=ready_source, values=[14.0, 18.0, 15.0], gap=300))
+
+
+def measure(page, ready_source, values, gap):
+    """Latencies [ms] of setting the V_y0 slider to each of ``values``."""
     times = page.evaluate(MEASURE_JS, dict(cls="rv-w-lateral_speed", source=ready_source, values=values, gap=gap))
-    return [t[0] for t in times[3:]]  # the first inputs warm up the JIT and the server's caches
+    return [t[0] for t in times]
 
 
 def main(argv=None):
@@ -128,14 +137,22 @@ def main(argv=None):
             configs = [("trivial Panel app (canvas)", f"{base}/trivial", "trivial:line"),
                        ("dashboard, canvas", f"{base}/app?backend=canvas", "obstacle_vy0:current"),
                        ("dashboard, webgl", f"{base}/app?backend=webgl", "obstacle_vy0:current")]
-            results = {}
+            results = {name: [] for name, _, _ in configs}
+            # Rounds of interleaved samples, so that a change in the machine's load (other jobs on the
+            # same cores) hits every configuration alike. Values alternate across CVS = 16.7 km/h.
+            rounds = max(1, args.samples // 10)
+            per_round = -(-args.samples // rounds)
             with sync_playwright() as pw:
                 browser = pw.chromium.launch(executable_path=CHROMIUM, headless=True, args=CHROMIUM_ARGS)
                 try:
+                    pages = {}
                     for name, url, src in configs:
-                        page = browser.new_page(viewport={"width": 1400, "height": 1000})
-                        results[name] = measure(page, url, src, args.samples, args.gap)
-                        page.close()
+                        pages[name] = browser.new_page(viewport={"width": 1400, "height": 1000})
+                        open_app(pages[name], url, src)
+                    for r in range(rounds):
+                        values = [15.0 + (2.5 + 0.1 * (i + r)) * (1 if i % 2 else -1) for i in range(per_round)]
+                        for name, _, src in configs:
+                            results[name] += measure(pages[name], src, values, args.gap)
                 finally:
                     browser.close()
         finally:
@@ -146,7 +163,9 @@ def main(argv=None):
                 server.kill()
 
     base_med = statistics.median(results[configs[0][0]])
-    print(f"slider input -> changed plot data painted, {args.samples} samples each, {args.gap:g} ms apart")
+    n = len(next(iter(results.values())))
+    print(f"slider input -> changed plot data painted, {n} samples each (interleaved rounds), "
+          f"{args.gap:g} ms apart")
     print(f"{'configuration':32s} {'median [ms]':>12s} {'p95 [ms]':>10s} {'ratio':>7s}")
     for name, times in results.items():
         med = statistics.median(times)

@@ -2,14 +2,23 @@
 
 It holds a :class:`rollover.Scenario` (with its :class:`rollover.Coach`) and views of it; it holds
 no physics. The figures are plain Bokeh (:mod:`dashboards.figures`) whose ColumnDataSources are
-updated in place, only the columns that changed, in one batch per change (``pn.io.hold``), so an
-update costs little more than a trivial Panel app and the user's zoom and pan survive it.
+updated in place, only the columns that changed, in one batch per change (``pn.io.hold``), so the
+user's zoom and pan survive an update.
+
+What keeps a slider step cheap (measured with benchmarks/bench_dashboard_latency.py, headless
+Chromium without a GPU, where every visible Bokeh figure costs ~20 ms of repaint per update):
+
+- one figure family per tab, and the tabs are dynamic (the browser holds only the shown tab);
+  hidden views are marked stale and recomputed when their tab is opened;
+- the legends sit in figures of their own that no update touches (BokehJS rebuilds a legend whenever
+  anything its items reference changes, and its renderers cost every repaint);
+- titles and legend labels do not carry slider values (a title change re-lays out the figure);
+- the table and the notes follow TEXT_DELAY_MS after the last change (in a server session), the
+  §3.2 views and the paper check a tick after the plots: the curves go first;
+- the Canvas backend (WebGL through software rendering was 2.5–3.5× slower here).
 
 Sliders send their ``value`` while dragging; Panel coalesces the browser's events (it processes
-the latest value after a 50 ms debounce, never a backlog), so curves follow the handle. Only the
-shown tab's views are recomputed (the tabs are dynamic: the browser holds only the shown tab); the
-§3.2 views (V2 against H, the motion) and the paper check are computed after the visible plots have
-been sent.
+the latest value after its 50 ms debounce, never a backlog), so curves follow the handle.
 
 >>> d = create_dashboard()
 >>> d.scenario.lateral_speed = 30 / 3.6
@@ -285,7 +294,7 @@ class RolloverDashboard(pn.viewable.Viewer):
         s = self.scenario
         for key in F.CURVE_KEYS:
             self.figures[key] = F.build_figure(key, self._data(key) or self._empty_curve(key), log_x=self.log_x,
-                                               output_backend=backend, short_title=True)
+                                               output_backend=backend, short_title=True, separate_legend=True)
         try:
             v2_data = F.v2_vs_h_data(s)
         except Exception:  # noqa: BLE001 - shown as a message once the view updates
@@ -296,6 +305,9 @@ class RolloverDashboard(pn.viewable.Viewer):
         for key in F.FIGURE_KEYS:
             if key in self.figures:
                 p[key] = pn.pane.Bokeh(self.figures[key].figure, sizing_mode="stretch_width")
+                legend = getattr(self.figures[key], "legend_figure", None)
+                if legend is not None:
+                    p[f"legend_{key}"] = pn.pane.Bokeh(legend, width=legend.width, margin=0)
             p[f"notes_{key}"] = pn.pane.HTML("", stylesheets=[CSS], sizing_mode="stretch_width",
                                              css_classes=[f"rv-notes-{key}"])
         p["check"] = pn.pane.Alert("", alert_type="danger", visible=False, sizing_mode="stretch_width",
@@ -351,12 +363,16 @@ class RolloverDashboard(pn.viewable.Viewer):
             width=340, scroll=True, css_classes=["rv-sidebar"], margin=(0, 8, 0, 0),
         )
         col = dict(sizing_mode="stretch_width")
+
+        def plot(key):
+            return pn.Row(p[key], p[f"legend_{key}"], sizing_mode="stretch_width", margin=0)
+
         tabs = pn.Tabs(
-            (TAB_NAMES[0], pn.Column(p["obstacle_vy0"], p["notes_obstacle_vy0"], **col)),
-            (TAB_NAMES[1], pn.Column(p["obstacle_hg"], p["notes_obstacle_hg"], **col)),
-            (TAB_NAMES[2], pn.Column(p["variant_note_y"], p["two_vehicle_y"], p["notes_two_vehicle_y"], **col)),
-            (TAB_NAMES[3], pn.Column(p["variant_note_z"], p["two_vehicle_z"], p["notes_two_vehicle_z"], **col)),
-            (TAB_NAMES[4], pn.Column(p["variant_note_hp"], p["two_vehicle_hp"], p["notes_two_vehicle_hp"], **col)),
+            (TAB_NAMES[0], pn.Column(plot("obstacle_vy0"), p["notes_obstacle_vy0"], **col)),
+            (TAB_NAMES[1], pn.Column(plot("obstacle_hg"), p["notes_obstacle_hg"], **col)),
+            (TAB_NAMES[2], pn.Column(p["variant_note_y"], plot("two_vehicle_y"), p["notes_two_vehicle_y"], **col)),
+            (TAB_NAMES[3], pn.Column(p["variant_note_z"], plot("two_vehicle_z"), p["notes_two_vehicle_z"], **col)),
+            (TAB_NAMES[4], pn.Column(p["variant_note_hp"], plot("two_vehicle_hp"), p["notes_two_vehicle_hp"], **col)),
             (TAB_NAMES[5], pn.Column(p["motion"], w["player"], p["motion_info"], p["v2_vs_h"], p["notes_v2_vs_h"],
                                      **col)),
             (TAB_NAMES[6], pn.Column(p["paper_check"], **col)),
@@ -451,8 +467,9 @@ class RolloverDashboard(pn.viewable.Viewer):
             for key in F.CURVE_KEYS:
                 data = self._data(key) or self._empty_curve(key)
                 self.figures[key] = F.build_figure(key, data, log_x=event.new, output_backend=self.output_backend,
-                                                   short_title=True)
+                                                   short_title=True, separate_legend=True)
                 self.panes[key].object = self.figures[key].figure
+                self.panes[f"legend_{key}"].object = self.figures[key].legend_figure
 
     def _on_tab(self, event):
         with pn.io.hold():
@@ -604,7 +621,8 @@ def create_dashboard(**kwargs):
     In a server session the URL query may choose the Bokeh backend, e.g. ``?backend=webgl``
     (used by the latency benchmark).
     """
-    pn.extension("katex", notifications=False)
+    if _in_server() or "katex" not in getattr(pn.extension, "_loaded_extensions", ()):
+        pn.extension("katex", notifications=False)  # (a notebook that already loaded it is left alone)
     if "output_backend" not in kwargs and _in_server():
         args = pn.state.session_args or {}
         backend = (args.get("backend") or [b""])[0].decode()

@@ -65,7 +65,7 @@ BAND_STYLE = {
     ALWAYS_ROLLS: dict(color="#e6550d", alpha=0.18,
                        label="no critical force: every impact rolls (no real root)"),
     OUTSIDE_MODEL: dict(color="#7f7f7f", alpha=0.22,
-                        label="no critical force: root gives a roll moment ≤ 0 (outside the model)"),
+                        label="no critical force: outside the model (moment ≤ 0)"),
 }
 SHORT_REASON = {
     ALWAYS_ROLLS: "every impact rolls the coach (no real root)",
@@ -195,7 +195,7 @@ def obstacle_vy0_data(scenario):
                              FAMILY_COLORS[i], width=1.6))
     v_now = float(to_kmh(scenario.lateral_speed))
     curves.append(_curve("current", "current V_y0 (slider)", scenario.obstacle_curve(durations=dt),
-                         CURRENT_COLOR, width=3.0, current=True, name=f"current V_y0 = {v_now:.1f} km/h"))
+                         CURRENT_COLOR, width=3.0, current=True))
     ssf = coach.ssf
     lines = [dict(key="tipping", label="static tipping k = T/(2H_g)", y=ssf, name=f"T/(2H_g) = {ssf:.3f}",
                   color="#555555", dash="dashed")]
@@ -261,7 +261,7 @@ def two_vehicle_data(scenario, component):
                              FAMILY_COLORS[i], width=1.6))
     v_now = float(to_kmh(scenario.lateral_speed))
     curves.append(_curve("current", "current V_y0 (slider)", scenario.two_vehicle_curve(component, durations=dt),
-                         CURRENT_COLOR, width=3.0, current=True, name=f"current V_y0 = {v_now:.1f} km/h"))
+                         CURRENT_COLOR, width=3.0, current=True))
     figs = "Figs 14–17" if component == "y" else "Figs 10–13"
     force = "F_Ty" if component == "y" else "F_Tz"
     return _family(f"§2.2 two vehicles: critical {sym} ({other} = 0) vs Δt, V_y0 family ({figs}) and current "
@@ -560,6 +560,17 @@ def _legend_item(fig, label, method, fields, real, **style):
     return models.LegendItem(label=_value(label), renderers=[proxy])
 
 
+def _legend_figure(height, output_backend):
+    """An empty, axis-less figure that only carries a legend."""
+    models, plotting = _bokeh()
+    fig = plotting.figure(width=300, height=height, toolbar_location=None, tools="", output_backend=output_backend,
+                          x_range=models.Range1d(0, 1), y_range=models.Range1d(0, 1), min_border=0)
+    fig.axis.visible = False
+    fig.grid.visible = False
+    fig.outline_line_color = None
+    return fig
+
+
 class CurveFigure:
     """A k–Δt family figure whose data updates in place (one ColumnDataSource per curve).
 
@@ -570,7 +581,8 @@ class CurveFigure:
     :meth:`update` sends only the columns that changed, so zoom and pan survive an update.
     """
 
-    def __init__(self, key, data, *, log_x=True, log_y=True, output_backend="canvas", height=380, short_title=False):
+    def __init__(self, key, data, *, log_x=True, log_y=True, output_backend="canvas", height=380, short_title=False,
+                 separate_legend=False):
         models, _ = _bokeh()
         self.key = key
         self._title_key = "short_title" if short_title else "title"
@@ -578,6 +590,10 @@ class CurveFigure:
         self.fig = fig = _new_figure(data["title"], data["x_label"], data["y_label"], log_x=log_x, log_y=log_y,
                                      output_backend=output_backend, height=height, name=key)
         self.sources, self._items, curve_renderers = {}, {}, []
+        # With ``separate_legend`` the legend lives in a figure of its own (``legend_figure``) that no
+        # update touches: its proxy renderers then cost the plot's repaint nothing.
+        self.legend_figure = _legend_figure(height, output_backend) if separate_legend else None
+        lfig = self.legend_figure if separate_legend else fig
         dt = data["dt"]
         items = []
         # no-force bands (behind everything)
@@ -586,7 +602,7 @@ class CurveFigure:
             look = dict(fill_color=style["color"], fill_alpha=style["alpha"], line_alpha=0)
             r = fig.vstrip(x0="x0", x1="x1", source=src, **look)
             self.sources[f"band_{st}"] = src
-            self._items[f"band_{st}"] = _legend_item(fig, style["label"], "vstrip", ("x0", "x1"), r, **look)
+            self._items[f"band_{st}"] = _legend_item(lfig, style["label"], "vstrip", ("x0", "x1"), r, **look)
         # rollover region above the highlighted curve: drawn from the highlighted curve's own source
         # (one data change per update instead of two)
         top = 1e6 if log_y else 1e3
@@ -597,14 +613,14 @@ class CurveFigure:
         look = dict(fill_color=ROLLOVER_FILL, fill_alpha=0.10)
         r = fig.varea(x="dt", y1="k", y2="top", source=hl_src, **look)
         self.sources["rollover"] = hl_src
-        self._items["rollover"] = _legend_item(fig, "rollover (above the current curve)", "varea", ("x", "y1", "y2"),
+        self._items["rollover"] = _legend_item(lfig, "rollover (above the current curve)", "varea", ("x", "y1", "y2"),
                                                r, **look)
         for line in data["lines"]:
             src = models.ColumnDataSource(dict(dt=[dt[0], dt[-1]], k=[line["y"], line["y"]]), name=f"{key}:line_{line['key']}")
             look = dict(line_color=line["color"], line_dash=line["dash"], line_width=1.5)
             r = fig.line("dt", "k", source=src, name=line.get("name", line["label"]), **look)
             self.sources[f"line_{line['key']}"] = src
-            self._items[f"line_{line['key']}"] = _legend_item(fig, line["label"], "line", ("x", "y"), r, **look)
+            self._items[f"line_{line['key']}"] = _legend_item(lfig, line["label"], "line", ("x", "y"), r, **look)
             curve_renderers.append(r)
         self._curve_renderers = {}
         for c in data["curves"]:
@@ -615,7 +631,7 @@ class CurveFigure:
             self.sources[c["key"]] = src
             self._curve_renderers[c["key"]] = r
             curve_renderers.append(r)
-            self._items[c["key"]] = _legend_item(fig, c["label"], "line", ("x", "y"), r, **look)
+            self._items[c["key"]] = _legend_item(lfig, c["label"], "line", ("x", "y"), r, **look)
         order = [c["key"] for c in data["curves"]] + [f"line_{ln['key']}" for ln in data["lines"]] + \
             ["rollover"] + [f"band_{st}" for st in BAND_STYLE]
         items = [self._items[k] for k in order]
@@ -623,7 +639,11 @@ class CurveFigure:
         fig.y_range.renderers = curve_renderers
         legend = models.Legend(items=items, click_policy="hide", label_text_font_size="11px", spacing=0,
                                glyph_height=14, glyph_width=22)
-        fig.add_layout(legend, "right")
+        if separate_legend:
+            legend.location = "top_left"
+            lfig.add_layout(legend)
+        else:
+            fig.add_layout(legend, "right")
         fig.add_tools(models.HoverTool(renderers=list(self._curve_renderers.values()),
                                        tooltips=[("curve", "$name"), ("Δt [s]", "@dt{0.0000}"), ("k [-]", "@k{0.000}")]))
         self.update(data, force=True)
@@ -631,6 +651,14 @@ class CurveFigure:
     @property
     def figure(self):
         return self.fig
+
+    @property
+    def layout(self):
+        """The plot, with its legend figure beside it when the legend is separate (a Bokeh Row)."""
+        if self.legend_figure is None:
+            return self.fig
+        from bokeh.layouts import row
+        return row(self.fig, self.legend_figure, sizing_mode="stretch_width")
 
     @staticmethod
     def _set(src, **cols):
@@ -867,14 +895,16 @@ label.text = `t = ${frames.data.t[i].toFixed(3)} s · roll ${frames.data.roll_de
                                code=self.FRAME_JS)
 
 
-def build_figure(key, data, *, log_x=True, output_backend="canvas", short_title=False):
+def build_figure(key, data, *, log_x=True, output_backend="canvas", short_title=False, separate_legend=False):
     """The figure object (with ``.figure`` and ``.update(data)``) for one family key.
 
     ``short_title`` keeps the curve figures' titles free of slider values (the dashboard: a title
     change costs a re-layout in the browser); static exports keep the full titles.
+    ``separate_legend`` puts a curve figure's legend in a figure of its own (``.layout`` shows both).
     """
     if key in CURVE_KEYS:
-        return CurveFigure(key, data, log_x=log_x, output_backend=output_backend, short_title=short_title)
+        return CurveFigure(key, data, log_x=log_x, output_backend=output_backend, short_title=short_title,
+                           separate_legend=separate_legend)
     if key == "v2_vs_h":
         return V2Figure(data, output_backend=output_backend)
     if key == "motion":

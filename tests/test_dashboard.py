@@ -16,7 +16,7 @@ import pytest
 from dashboards import create_dashboard
 from dashboards import figures as F
 from dashboards.dashboard import SLIDERS, TAB_NAMES, TAB_VIEWS
-from rollover import ALWAYS_ROLLS, OUTSIDE_MODEL, Scenario, from_kmh, paper, presets, to_kmh
+from rollover import ALWAYS_ROLLS, OUTSIDE_MODEL, Scenario, from_kmh, paper, presets
 
 
 @pytest.fixture
