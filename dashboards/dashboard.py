@@ -36,6 +36,7 @@ from pathlib import Path
 import numpy as np
 import panel as pn
 import param
+from panel.io.state import set_curdoc
 
 from rollover import Coach, Scenario, from_kmh, presets, to_kmh
 from rollover.two_vehicle_impact import VARIANTS
@@ -81,6 +82,25 @@ COACH_PARAMS = ("mass", "track", "cg_height", "roll_inertia", "k1", "inertia_sou
 SCENARIO_PARAMS = ("lateral_speed", "friction", "variant", "duration_min", "duration_max", "n_durations")
 
 
+def _later(callback, delay_ms=None):
+    """Run ``callback`` on the session's event loop (next tick, or after ``delay_ms``) with the session's
+    document as ``pn.state.curdoc``.
+
+    Without it, models Panel creates or restyles in the callback resolve their stylesheets as for a
+    standalone export, i.e. from cdn.holoviz.org (seen here: the §3.2 tab's first update).
+    """
+    doc = pn.state.curdoc
+
+    def run():
+        with set_curdoc(doc):
+            callback()
+
+    if delay_ms is None:
+        doc.add_next_tick_callback(run)
+    else:
+        doc.add_timeout_callback(run, delay_ms)
+
+
 def _in_server():
     doc = pn.state.curdoc
     return doc is not None and doc.session_context is not None
@@ -106,7 +126,7 @@ class RolloverDashboard(pn.viewable.Viewer):
         Bokeh output backend of the figures ("canvas": measured faster than WebGL in headless
         Chromium without a GPU, see benchmarks/bench_dashboard_latency.py).
     log_x : bool
-        Log Δt axis (rebuilds the figures when toggled).
+        Log Δt axis (switched in place on every curve figure).
 
     Attributes
     ----------
@@ -188,11 +208,11 @@ class RolloverDashboard(pn.viewable.Viewer):
         if self._pending_text:
             self._schedule_text()
 
-    def _set_text(self, pane, text):
+    def _set_text(self, pane, text, view=None):
         """Set an HTML pane's text (a str, or a callable making it) now, or a moment later while a
-        server refresh defers text."""
+        server refresh defers text. ``view`` names the tab view the pane belongs to, if any."""
         if self._defer_text:
-            self._pending_text[id(pane)] = (pane, text)
+            self._pending_text[id(pane)] = (pane, text, view)
             return
         self._pending_text.pop(id(pane), None)
         text = text() if callable(text) else text
@@ -202,14 +222,21 @@ class RolloverDashboard(pn.viewable.Viewer):
     def _schedule_text(self):
         self._text_generation += 1
         generation = self._text_generation
-        pn.state.curdoc.add_timeout_callback(lambda: self._flush_text(generation), TEXT_DELAY_MS)
+        _later(lambda: self._flush_text(generation), TEXT_DELAY_MS)
 
     def _flush_text(self, generation=None):
         if generation is not None and generation != self._text_generation:
             return  # a later change has rescheduled it
         pending, self._pending_text = self._pending_text, {}
+        shown = TAB_VIEWS[self.tabs.active]
         with pn.io.hold():
-            for pane, text in pending.values():
+            for pane, text, view in pending.values():
+                if view is not None and view not in shown:
+                    # its tab was closed meanwhile: never touch a pane that is not in the page (Panel
+                    # would re-resolve its stylesheets as for a standalone file, from the CDN);
+                    # the view catches up when its tab opens again
+                    self._stale[view] = True
+                    continue
                 text = text() if callable(text) else text
                 if pane.object != text:
                     pane.object = text
@@ -463,13 +490,10 @@ class RolloverDashboard(pn.viewable.Viewer):
         self.coach.param.update(**values)
 
     def _on_log_x(self, event):
+        """Switch every curve figure's Δt axis in place (no new figure: the page keeps its models)."""
         with pn.io.hold():
             for key in F.CURVE_KEYS:
-                data = self._data(key) or self._empty_curve(key)
-                self.figures[key] = F.build_figure(key, data, log_x=event.new, output_backend=self.output_backend,
-                                                   short_title=True, separate_legend=True)
-                self.panes[key].object = self.figures[key].figure
-                self.panes[f"legend_{key}"].object = self.figures[key].legend_figure
+                self.figures[key].set_log_x(event.new)
 
     def _on_tab(self, event):
         with pn.io.hold():
@@ -521,7 +545,7 @@ class RolloverDashboard(pn.viewable.Viewer):
             text = _notes_html([n for n in data["notes"] if n != vnote])  # the variant note has its own alert
             if key.startswith("two_vehicle_"):
                 self._update_variant_note(self.panes[f"variant_note_{key[len('two_vehicle_'):]}"], vnote)
-        self._set_text(notes, text)
+        self._set_text(notes, text, view=key)
 
     def _update_variant_note(self, note, text):
         note.alert_type = "warning" if self.scenario.variant == "printed" else "info"
@@ -551,7 +575,7 @@ class RolloverDashboard(pn.viewable.Viewer):
         if _in_server():
             if not self._deferred_scheduled:
                 self._deferred_scheduled = True
-                pn.state.curdoc.add_next_tick_callback(self._run_deferred)
+                _later(self._run_deferred)
         else:
             self._run_deferred()
 

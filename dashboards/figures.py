@@ -652,6 +652,21 @@ class CurveFigure:
     def figure(self):
         return self.fig
 
+    def set_log_x(self, log_x):
+        """Switch the Δt axis between log and linear in place (scale, ticker, formatter, grid): the
+        same figure model stays in the page, with its sources and tools."""
+        models, _ = _bokeh()
+        fig = self.fig
+        if isinstance(fig.x_scale, models.LogScale) == bool(log_x):
+            return
+        ticker = models.LogTicker() if log_x else models.BasicTicker()
+        fig.x_scale = models.LogScale() if log_x else models.LinearScale()
+        for axis in fig.xaxis:
+            axis.ticker = ticker
+            axis.formatter = models.LogTickFormatter(min_exponent=5) if log_x else models.BasicTickFormatter()
+        for grid in fig.xgrid:
+            grid.ticker = ticker
+
     @property
     def layout(self):
         """The plot, with its legend figure beside it when the legend is separate (a Bokeh Row)."""

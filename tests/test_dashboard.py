@@ -240,6 +240,11 @@ def test_duration_range_and_log_axis(dash):
     fig = dash.figures["obstacle_vy0"].figure
     assert type(fig.x_scale).__name__ == "LinearScale"
     assert dash.panes["obstacle_vy0"].object is fig
+    open_tab(dash, "two_vehicle_z")
+    fig = dash.figures["two_vehicle_z"].figure
+    assert type(fig.x_scale).__name__ == "LinearScale" and dash.panes["two_vehicle_z"].object is fig
+    s = Scenario(duration_min=0.01, duration_max=2.0)
+    assert same(k_of(dash, "two_vehicle_z"), s.two_vehicle_curve("z").value)
 
 
 def test_two_dashboards_are_independent():

@@ -219,6 +219,29 @@ def test_k1_slider_after_switching_the_inertia_source(session):
     assert "Mass cancels" in session.page.locator(".rv-note-mass .rv-ctl-note").inner_text()
 
 
+def test_motion_view_scrubs_in_the_browser(session):
+    page = session.page
+    page.evaluate("""() => { const m = [...Bokeh.documents[0].all_models].find(
+        m => m.css_classes && m.css_classes.includes('rv-w-lateral_speed')); m.value = 50.0; }""")
+    session.open_tab("§3.2 Motion and V2")
+    frames = """() => { const d = Bokeh.documents[0]; const f = d.get_model_by_name('motion:frames');
+                        const b = d.get_model_by_name('motion:body');
+                        return f == null ? null : [f.data.t.length, Array.from(b.data.y), Array.from(b.data.z)]; }"""
+    session.wait(lambda: (page.evaluate(frames) or [0])[0] > 10, "no motion frames")
+    session.wait(lambda: "on its roof" in session.model("rv-motion-info")["text"], "outcome at 50 km/h not shown")
+    n, y0, z0 = page.evaluate(frames)
+    # scrub: the player's value drives the drawn frame in the browser (CustomJS, no round trip)
+    page.evaluate(f"""() => {{ const m = [...Bokeh.documents[0].all_models].find(
+        m => m.css_classes && m.css_classes.includes('rv-w-player') && 'value' in m); m.value = {n // 2}; }}""")
+    session.wait(lambda: page.evaluate(frames)[1:] != [y0, z0], "the body did not move")
+    label = page.evaluate("""() => [...Bokeh.documents[0].all_models].find(
+        m => m.type == 'Label' && m.text.startsWith('t = ')).text""")
+    assert "roll" in label and "s ·" in label
+    session.open_tab("§2.1 k_G: V_y0 family")
+    session.page.locator(".rv-w-reset button").first.click()
+    session.page.wait_for_timeout(500)
+
+
 def test_zoom_survives_an_update(session):
     page = session.page
     plot = page.locator(".rv-main canvas").first
@@ -250,6 +273,23 @@ def test_invalid_combination_shows_a_message(session):
     session.page.locator(".rv-w-reset button").first.click()
     session.wait(lambda: not alert.is_visible(), "the message did not go away after the reset")
     assert session.console_errors() == []
+
+
+def test_log_axis_toggle_and_quick_tab_changes_stay_offline(session):
+    page = session.page
+    scale = "() => Bokeh.documents[0].get_model_by_name('obstacle_vy0').x_scale.type"
+    assert page.evaluate(scale) == "LogScale"
+    page.locator(".rv-w-log_x input").first.click()
+    session.wait(lambda: page.evaluate(scale) == "LinearScale", "the Δt axis did not turn linear")
+    session.drag("lateral_speed", 20)
+    session.open_tab("§2.2 k_Gz: V_y0 family")  # within the 250 ms the notes wait for
+    session.wait(lambda: session.source("two_vehicle_z:current") is not None, "k_Gz tab not shown")
+    assert page.evaluate("() => Bokeh.documents[0].get_model_by_name('two_vehicle_z').x_scale.type") == "LinearScale"
+    session.open_tab("§2.1 k_G: V_y0 family")
+    page.locator(".rv-w-log_x input").first.click()
+    session.wait(lambda: page.evaluate(scale) == "LogScale", "the Δt axis did not turn back to log")
+    page.wait_for_timeout(500)
+    assert session.external_requests() == [] and session.console_errors() == []
 
 
 def test_two_sessions_do_not_affect_each_other(browser, server, session):
