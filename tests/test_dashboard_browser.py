@@ -292,6 +292,26 @@ def test_log_axis_toggle_and_quick_tab_changes_stay_offline(session):
     assert session.external_requests() == [] and session.console_errors() == []
 
 
+def test_download_report(session, artifacts_dir):
+    button = session.page.locator(".rv-w-report")
+    if button.count() == 0:
+        pytest.skip("dashboards.report is not available: no Download report button")
+    with session.page.expect_download(timeout=60000) as info:
+        button.locator("button, a").first.click()
+    path = artifacts_dir / "dashboard-report.html"
+    info.value.save_as(path)
+    text = path.read_text(encoding="utf-8")
+    assert text.lstrip().lower().startswith("<!doctype html") and "70.0311" in text
+    # the page is still offline and alive after the export ran in the server process
+    before = session.source("obstacle_vy0:current")
+    session.drag("lateral_speed", 25)
+    session.wait(lambda: session.source("obstacle_vy0:current") != before, "no update after the download")
+    session.open_tab("Paper check")
+    session.open_tab("§2.1 k_G: V_y0 family")
+    session.page.wait_for_timeout(500)
+    assert session.external_requests() == [] and session.console_errors() == []
+
+
 def test_two_sessions_do_not_affect_each_other(browser, server, session):
     other = Session(browser, server[0])
     try:
