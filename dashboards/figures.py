@@ -446,7 +446,8 @@ def _motion_from_result(res, scenario, out, max_frames):
 def critical_speed_data(scenario):
     """The critical-speed table (rows of :meth:`Scenario.critical_speed_table`) and the outcome at V_y0.
 
-    Returns ``rows`` (list of dicts), ``outcome`` (str), ``lateral_speed_kmh``, ``error`` (None or str).
+    Returns ``rows`` (list of dicts), ``outcome`` (str), ``outcome_summary`` (str, with the thresholds,
+    when the model provides :meth:`Scenario.outcome`), ``lateral_speed_kmh``, ``error`` (None or str).
     """
     v = float(to_kmh(scenario.lateral_speed))
     out = dict(rows=[], outcome=None, lateral_speed_kmh=v, error=None)
@@ -455,16 +456,14 @@ def critical_speed_data(scenario):
     except ValueError as exc:
         out["error"] = str(exc)
         return out
-    m180 = model_180()
-    simulate = getattr(m180, "simulate_rollover", None) if m180 is not None else None
-    if simulate is not None:
+    if hasattr(scenario, "outcome"):  # the model's one wording of the outcome (§3.2 simulation when available)
         try:
-            scenario.coach.check()
-            out["outcome"] = str(simulate(scenario.coach, scenario.lateral_speed).outcome)
-            return out
+            result = scenario.outcome(rows=out["rows"])
         except ValueError as exc:
             out["outcome"] = f"— ({exc})"
             return out
+        out["outcome"], out["outcome_summary"] = str(result.outcome), str(result.summary)
+        return out
     speeds = {r["key"]: r["speed_m_s"] for r in out["rows"]}
     if scenario.lateral_speed <= speeds["CVS"]:
         out["outcome"] = "stays upright (V_y0 ≤ CVS)"
@@ -944,8 +943,12 @@ def table_html(data):
             f'<td class="rv-num rv-ms">{esc(_fmt(r["speed_m_s"], 5))}</td>'
             f'<td class="rv-num rv-paper">{esc(_fmt(r["paper_km_h"], 6) if r["paper_km_h"] is not None else "—")}</td>'
             f'<td class="rv-expl">{esc(r["explanation"])}</td></tr>')
+    summary = data.get("outcome_summary") or ""
+    if summary.startswith(str(data["outcome"])):
+        summary = summary[len(str(data["outcome"])):].strip()
     outcome = (f'<p class="rv-outcome">At V_y0 = {data["lateral_speed_kmh"]:.1f} km/h the coach ends: '
-               f'<b data-outcome>{esc(str(data["outcome"]))}</b></p>')
+               f'<b data-outcome>{esc(str(data["outcome"]))}</b>'
+               + (f' <span class="rv-note">{esc(summary)}</span>' if summary else "") + "</p>")
     return (f'<table class="rv-table"><thead><tr>{head}</tr></thead><tbody>{"".join(body)}</tbody></table>'
             + outcome)
 
