@@ -70,6 +70,8 @@ SLIDERS = {
 #: costs ~20 ms of paint per update in headless Chromium without a GPU).
 TAB_NAMES = ("§2.1 k_G: V_y0 family", "§2.1 k_G: H_g family", "§2.2 k_Gy: V_y0 family", "§2.2 k_Gz: V_y0 family",
              "§2.2 H_p family", "§3.2 Motion and V2", "Paper check", "Equations")
+#: The figure families shown by :meth:`RolloverDashboard.view`, in tab order.
+TAB_KEYS = ("obstacle_vy0", "obstacle_hg", "two_vehicle_y", "two_vehicle_z", "two_vehicle_hp", "motion")
 TAB_VIEWS = {0: ("obstacle_vy0",), 1: ("obstacle_hg",), 2: ("two_vehicle_y",), 3: ("two_vehicle_z",),
              4: ("two_vehicle_hp",), 5: ("s32",), 6: ("paper",), 7: ()}
 #: Views that are computed after the shown plots have been sent (a next-tick callback in a server).
@@ -186,6 +188,8 @@ class RolloverDashboard(pn.viewable.Viewer):
             self._pending = True
             return
         self._pending = False
+        # Outside a server (a notebook cell), views may be shown outside the tabs: update them all.
+        all_tabs = all_tabs or not _in_server()
         for view in self._stale:
             self._stale[view] = True
         # In a server, the text (table, notes) follows TEXT_DELAY_MS after the last change, so a drag
@@ -391,19 +395,10 @@ class RolloverDashboard(pn.viewable.Viewer):
         )
         col = dict(sizing_mode="stretch_width")
 
-        def plot(key):
-            return pn.Row(p[key], p[f"legend_{key}"], sizing_mode="stretch_width", margin=0)
-
         tabs = pn.Tabs(
-            (TAB_NAMES[0], pn.Column(plot("obstacle_vy0"), p["notes_obstacle_vy0"], **col)),
-            (TAB_NAMES[1], pn.Column(plot("obstacle_hg"), p["notes_obstacle_hg"], **col)),
-            (TAB_NAMES[2], pn.Column(p["variant_note_y"], plot("two_vehicle_y"), p["notes_two_vehicle_y"], **col)),
-            (TAB_NAMES[3], pn.Column(p["variant_note_z"], plot("two_vehicle_z"), p["notes_two_vehicle_z"], **col)),
-            (TAB_NAMES[4], pn.Column(p["variant_note_hp"], plot("two_vehicle_hp"), p["notes_two_vehicle_hp"], **col)),
-            (TAB_NAMES[5], pn.Column(p["motion"], w["player"], p["motion_info"], p["v2_vs_h"], p["notes_v2_vs_h"],
-                                     **col)),
-            (TAB_NAMES[6], pn.Column(p["paper_check"], **col)),
-            (TAB_NAMES[7], self._equations()),
+            *[(name, self.view(key)) for name, key in zip(TAB_NAMES, TAB_KEYS)],
+            (TAB_NAMES[len(TAB_KEYS)], pn.Column(p["paper_check"], **col)),
+            (TAB_NAMES[len(TAB_KEYS) + 1], self._equations()),
             sizing_mode="stretch_width", dynamic=True, css_classes=["rv-tabs"],
         )
         tabs.param.watch(self._on_tab, "active")
@@ -420,6 +415,24 @@ class RolloverDashboard(pn.viewable.Viewer):
             tabs, sizing_mode="stretch_width", css_classes=["rv-main"],
         )
         return pn.Row(sidebar, main, sizing_mode="stretch_width", css_classes=["rv-dashboard"])
+
+    def view(self, key):
+        """One figure family as its tab shows it (variant note, plot, legend, notes), or the table.
+
+        ``key`` is one of :data:`TAB_KEYS` or ``"table"``. Notebooks embed these; in a notebook every
+        view updates on every change (see :meth:`refresh`).
+        """
+        p, col = self.panes, dict(sizing_mode="stretch_width")
+        if key == "table":
+            return p["table"]
+        if key == "motion":
+            return pn.Column(p["motion"], self.widgets["player"], p["motion_info"], p["v2_vs_h"],
+                             p["notes_v2_vs_h"], **col)
+        if key not in TAB_KEYS:
+            raise ValueError(f"key must be one of {', '.join(map(repr, TAB_KEYS + ('table',)))} (got {key!r})")
+        parts = [p[f"variant_note_{key[len('two_vehicle_'):]}"]] if key.startswith("two_vehicle") else []
+        parts += [pn.Row(p[key], p[f"legend_{key}"], sizing_mode="stretch_width", margin=0), p[f"notes_{key}"]]
+        return pn.Column(*parts, **col)
 
     def _equations(self):
         items = []

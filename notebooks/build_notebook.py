@@ -167,7 +167,7 @@ coach.param.watch(_update_energy, ["mass", "track", "cg_height", "roll_inertia",
                                    "trip_height", "g"])
 
 pn.Column(board.widgets["lateral_speed"], board.widgets["cg_height"], board.widgets["trip_height"],
-          pn.pane.Bokeh(energy_fig), board.panes["table"], sizing_mode="stretch_width")
+          pn.pane.Bokeh(energy_fig), board.view("table"), sizing_mode="stretch_width")
 """),
     md(r"""
 The same number by hand, from eq (29) with $x = T/(2H_g)$ — the table's CVS1 row:
@@ -213,8 +213,7 @@ below $T/(2H_g)$ (a negative roll moment, outside the model).
 """),
     code(r"""
 pn.Column(pn.Row(board.widgets["lateral_speed"], board.widgets["cg_height"], sizing_mode="stretch_width"),
-          board.panes["obstacle_vy0"], board.panes["notes_obstacle_vy0"],
-          board.panes["obstacle_hg"], board.panes["notes_obstacle_hg"], sizing_mode="stretch_width")
+          board.view("obstacle_vy0"), board.view("obstacle_hg"), sizing_mode="stretch_width")
 """),
     md(r"""
 The impulse at short durations, from the same `scenario` (a table, to read numbers off):
@@ -264,9 +263,8 @@ The energy balance comes in three variants — choose one with the buttons:
 pn.Column(board.widgets["variant"],
           pn.Row(board.widgets["lateral_speed"], board.widgets["impact_height"], board.widgets["friction"],
                  sizing_mode="stretch_width"),
-          board.panes["variant_note"], board.panes["two_vehicle_y"], board.panes["notes_two_vehicle_y"],
-          board.panes["two_vehicle_z"], board.panes["notes_two_vehicle_z"],
-          board.panes["two_vehicle_hp"], board.panes["notes_two_vehicle_hp"], sizing_mode="stretch_width")
+          board.view("two_vehicle_y"), board.view("two_vehicle_z"), board.view("two_vehicle_hp"),
+          sizing_mode="stretch_width")
 """),
     md(r"""
 **Exercises**
