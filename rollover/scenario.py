@@ -191,15 +191,20 @@ class Scenario(param.Parameterized):
         except ImportError:  # §3.2 not available in this build
             simulate_rollover = None
         if simulate_rollover is not None:
-            result = str(simulate_rollover(self.coach, self.lateral_speed).outcome)
-            return Outcome(result, f"{result} ({bracket}; §3.2 simulation)", "§3.2 simulation")
+            try:
+                result = str(simulate_rollover(self.coach, self.lateral_speed).outcome)
+            except ValueError:  # parameters §3.2 cannot run with (e.g. H <= H_g): fall back to thresholds
+                pass
+            else:
+                return Outcome(result, f"{result} ({bracket}; §3.2 simulation)", "§3.2 simulation")
         speed = float(to_kmh(self.lateral_speed))
+        v2 = kmh.get("V2", math.nan)
         if speed < kmh["CVS"]:
             result = "stays upright"
-        elif "V2" not in kmh:
+        elif not math.isfinite(v2):
             result = "rolls at least 90°"
         else:
-            result = "on its side (90°)" if speed < kmh["V2"] else "on its roof (180°)"
+            result = "on its side (90°)" if speed < v2 else "on its roof (180°)"
         return Outcome(result, f"{result} ({bracket})", "CVS/V2 thresholds")
 
     def _v2_row(self):
@@ -208,9 +213,14 @@ class Scenario(param.Parameterized):
         except ImportError:  # §3.2 not available in this build
             return None
         c = self.coach
-        sol = critical_velocity_180_solution(c.track, c.cg_height, c.body_height,
-                                             roll_inertia=c.effective_roll_inertia, mass=c.mass, g=c.g,
-                                             trip_height=c.trip_height)
+        try:
+            sol = critical_velocity_180_solution(c.track, c.cg_height, c.body_height,
+                                                 roll_inertia=c.effective_roll_inertia, mass=c.mass, g=c.g,
+                                                 trip_height=c.trip_height)
+        except ValueError as exc:  # e.g. body_height <= cg_height: the §3.1 rows stay valid
+            return dict(name="V2 (180°)", equation="(32)–(46)", key="V2", paper_km_h=paper.TABLE2_KMH["V2"],
+                        paper_reproduction=None, _value=math.nan,
+                        explanation=f"Not computed for these parameters: {exc}.")
         return dict(name="V2 (180°)", equation="(32)–(46)", key="V2", paper_km_h=paper.TABLE2_KMH["V2"],
                     paper_reproduction=None, _value=float(sol.value),
                     explanation=(f"Table 2 prints {paper.TABLE2_KMH['V2']:g} km/h; not reproducible from "

@@ -81,3 +81,19 @@ def test_outcome_follows_the_lateral_speed_and_the_thresholds():
         out = s.outcome()
         assert out.outcome == words
         assert f"CVS = {rows['CVS']['speed_km_h']:.2f} km/h" in out.summary
+
+
+def test_an_impossible_body_height_blanks_only_the_v2_row():
+    s = Scenario()
+    s.coach.body_height = 1.0  # below H_g: §3.2 cannot run, §3.1 still can
+    rows = {r["key"]: r for r in s.critical_speed_table()}
+    assert np.isnan(rows["V2"]["speed_m_s"]) and "body_height" in rows["V2"]["explanation"]
+    assert rows["CVS1"]["speed_km_h"] == pytest.approx(15.603, abs=1e-3)
+
+
+def test_outcome_without_a_v2_falls_back_to_cvs():
+    s = Scenario(lateral_speed=30 / 3.6)
+    s.coach.body_height = 1.0
+    assert s.outcome().outcome == "rolls at least 90°"
+    s.lateral_speed = 5 / 3.6
+    assert s.outcome().outcome == "stays upright"
