@@ -42,6 +42,7 @@ import numpy as np
 
 from rollover import ALWAYS_ROLLS, CRITICAL, OUTSIDE_MODEL, STATUS_REASONS, from_kmh, paper, to_kmh
 from rollover.geometry import static_stability_factor
+from rollover.two_vehicle_impact import two_vehicle_zero_moment_force
 
 __all__ = [
     "FIGURE_KEYS", "CURVE_KEYS", "DATA_FUNCTIONS", "figure_data", "static_figures",
@@ -264,9 +265,14 @@ def two_vehicle_data(scenario, component):
                          CURRENT_COLOR, width=3.0, current=True))
     figs = "Figs 14–17" if component == "y" else "Figs 10–13"
     force = "F_Ty" if component == "y" else "F_Tz"
+    zero = two_vehicle_zero_moment_force(component, track=scenario.coach.track,
+                                         impact_height=scenario.coach.impact_height)
+    formula = "T/(2H_p)" if component == "y" else "½"
+    lines = [dict(key="zero_moment", label=f"zero roll moment {sym} = {formula}", y=zero,
+                  name=f"{sym} = {formula} = {zero:.3f}", color="#555555", dash="dashed")]
     return _family(f"§2.2 two vehicles: critical {sym} ({other} = 0) vs Δt, V_y0 family ({figs}) and current "
                    f"V_y0 = {v_now:.1f} km/h, {scenario.variant}", f"critical force {sym} = {force}/(m g) [-]", dt, curves,
-                   "current", variant_note=variant_note(scenario),
+                   "current", lines, variant_note=variant_note(scenario),
                    short_title=f"§2.2 two vehicles: critical {sym} ({other} = 0) vs Δt, V_y0 family ({figs}), "
                                f"{scenario.variant}")
 

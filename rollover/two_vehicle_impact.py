@@ -55,6 +55,7 @@ __all__ = [
     "two_vehicle_critical_force",
     "two_vehicle_critical_force_solution",
     "two_vehicle_energy_coefficients",
+    "two_vehicle_zero_moment_force",
 ]
 
 #: The energy balances offered for §2.2.
@@ -93,6 +94,25 @@ def two_vehicle_energy_coefficients(track, cg_height, roll_inertia, mass, g=STAN
         rhs=2.0 * lam * (r1 - cg_height) / g,
         k_a=2.0 * i_d * (r1 - cg_height) / (mass * g * track**2),
     )
+
+
+def two_vehicle_zero_moment_force(component, *, track, impact_height):
+    """Force coefficient at which the roll moment about A vanishes, k_Gyz = ½ [-] (eq 15c, M_D = 0).
+
+    k_Gy = T/(2 H_p) for ``component="y"`` (k_Gz = 0), k_Gz = ½ for ``"z"`` (k_Gy = 0). Below it the
+    impact does not lift the far wheels at all; critical forces lie above it.
+
+    Examples
+    --------
+    >>> float(two_vehicle_zero_moment_force("y", track=2.0, impact_height=0.8))
+    1.25
+    >>> two_vehicle_zero_moment_force("z", track=2.0, impact_height=0.8)
+    0.5
+    """
+    check_choice("component", component, COMPONENTS)
+    track = check_positive("track", track, "m")
+    impact_height = check_positive("impact_height", impact_height, "m")
+    return 0.5 * track / impact_height if component == "y" else 0.5
 
 
 def two_vehicle_critical_force_solution(duration, lateral_speed, *, component, track, cg_height,

@@ -327,3 +327,18 @@ def test_status_bands_are_half_way_on_the_log_scale():
 
 def test_every_tab_has_a_name():
     assert len(TAB_NAMES) == len(TAB_VIEWS)
+
+
+def test_zero_moment_line_follows_the_impact_height():
+    """The §2.2 k_Gy figure draws k_Gy = T/(2 H_p): 1.9951/(2·0.8) = 1.2469, then 1.9951/(2·1.0) = 0.9976."""
+    from dashboards.figures import two_vehicle_data
+    from rollover import Scenario
+
+    s = Scenario()
+    line = next(ln for ln in two_vehicle_data(s, "y")["lines"] if ln["key"] == "zero_moment")
+    assert line["y"] == pytest.approx(1.9951 / 1.6)
+    s.coach.impact_height = 1.0
+    line = next(ln for ln in two_vehicle_data(s, "y")["lines"] if ln["key"] == "zero_moment")
+    assert line["y"] == pytest.approx(0.99755)
+    z = next(ln for ln in two_vehicle_data(s, "z")["lines"] if ln["key"] == "zero_moment")
+    assert z["y"] == 0.5
