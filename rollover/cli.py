@@ -30,7 +30,7 @@ import sys
 import time
 from fractions import Fraction
 
-from . import __version__, presets
+from . import __version__, geometry, presets
 from .coach import Coach
 from .domain import STATUS_REASONS
 from .scenario import Scenario, from_kmh, to_kmh
@@ -334,8 +334,13 @@ def _json_number(value):
 def _print_table(doc, out):
     p = doc["parameters"]
     print(f"Critical speeds: {doc['preset']}  (source: {doc['source'] or '-'})", file=out)
-    print(f"  m = {p['mass']:g} kg, T = {p['track']:g} m, H_g = {p['cg_height']:g} m, "
-          f"I_xx = {p['roll_inertia']:g} kg m² ({p['inertia_source']}; k1 = {p['k1']:g}), "
+    if p["inertia_source"] == "k1":
+        inertia = (f"I_xx = {float(geometry.roll_inertia_from_k1(p['k1'], p['mass'], p['track'], p['cg_height'])):.0f}"
+                   f" kg m² (from k1 = {p['k1']:g})")
+    else:
+        k1_eff = float(geometry.effective_k1(p["roll_inertia"], p["mass"], p["track"], p["cg_height"]))
+        inertia = f"I_xx = {p['roll_inertia']:g} kg m² (measured; effective k1 = {k1_eff:.3f})"
+    print(f"  m = {p['mass']:g} kg, T = {p['track']:g} m, H_g = {p['cg_height']:g} m, {inertia}, "
           f"H = {p['body_height']:g} m, trip height = {p['trip_height']:g} m, g = {p['g']:g} m/s²", file=out)
     header = ("speed", "eq", "km/h", "m/s", "paper km/h", "slip repr.")
     lines = [header]
