@@ -375,18 +375,23 @@ def _print_curves(doc, out):
         print(f"  {dt:>10.6g}  {_fmt(k, 4, '-'):>12}  {reason}", file=out)
 
 
+def _emit(doc, as_json, printer, out):
+    """Write ``doc`` as JSON or through its human-readable ``printer``; exit status 0."""
+    if as_json:
+        json.dump(doc, out, indent=2, ensure_ascii=False)
+        out.write("\n")
+    else:
+        printer(doc, out)
+    return 0
+
+
 def _cmd_table(args, out):
     scenario = scenario_from_args(args)
     try:
         doc = table_data(scenario, args.preset)
     except ValueError as exc:
         raise CliError(_model_error(exc)) from None
-    if args.json:
-        json.dump(doc, out, indent=2, ensure_ascii=False)
-        out.write("\n")
-    else:
-        _print_table(doc, out)
-    return 0
+    return _emit(doc, args.json, _print_table, out)
 
 
 def _cmd_curves(args, out):
@@ -396,12 +401,7 @@ def _cmd_curves(args, out):
         if dt <= 0:
             raise CliError(f"--dt must contain durations > 0 s (got {_g(dt)})")
     doc = curves_data(scenario, args.model, durations, args.preset)
-    if args.json:
-        json.dump(doc, out, indent=2, ensure_ascii=False)
-        out.write("\n")
-    else:
-        _print_curves(doc, out)
-    return 0
+    return _emit(doc, args.json, _print_curves, out)
 
 
 def _cmd_report(args, out):
