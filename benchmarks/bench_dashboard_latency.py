@@ -17,17 +17,16 @@ from __future__ import annotations
 
 import argparse
 import os
-import socket
 import statistics
 import subprocess
 import sys
 import tempfile
 import textwrap
-import time
-import urllib.request
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))  # run as a script from a checkout
+from dashboards.serving import free_port, panel_serve_command, stop_server, wait_until_serving  # noqa: E402
 CHROMIUM = os.environ.get("ROLLOVER_CHROMIUM", "/usr/bin/chromium")
 CHROMIUM_ARGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
                  "--disable-background-networking", "--disable-component-update", "--disable-sync"]
@@ -76,23 +75,6 @@ async ({cls, source, values, gap}) => {
 """
 
 
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def wait_http(url, timeout=60.0):
-    end = time.time() + timeout
-    while time.time() < end:
-        try:
-            urllib.request.urlopen(url, timeout=2).read()
-            return
-        except Exception:  # noqa: BLE001 - not up yet
-            time.sleep(0.2)
-    raise RuntimeError(f"server did not answer at {url}")
-
-
 def percentile(xs, q):
     xs = sorted(xs)
     k = (len(xs) - 1) * q
@@ -128,12 +110,11 @@ def main(argv=None):
     with tempfile.TemporaryDirectory() as tmp:
         trivial = Path(tmp) / "trivial.py"
         trivial.write_text(TRIVIAL_APP, encoding="utf-8")
-        cmd = [sys.executable, "-m", "panel", "serve", str(ROOT / "app.py"), str(trivial), "--port", str(port),
-               "--address", "127.0.0.1", f"--allow-websocket-origin=127.0.0.1:{port}"]
-        server = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        server = subprocess.Popen(panel_serve_command(ROOT / "app.py", trivial, port=port), cwd=ROOT,
+                                  stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         try:
             base = f"http://127.0.0.1:{port}"
-            wait_http(f"{base}/trivial")
+            wait_until_serving(f"{base}/trivial", server)
             configs = [("trivial Panel app (canvas)", f"{base}/trivial", "trivial:line"),
                        ("dashboard, canvas", f"{base}/app?backend=canvas", "obstacle_vy0:current"),
                        ("dashboard, webgl", f"{base}/app?backend=webgl", "obstacle_vy0:current")]
@@ -156,11 +137,7 @@ def main(argv=None):
                 finally:
                     browser.close()
         finally:
-            server.terminate()
-            try:
-                server.wait(timeout=10)
-            except subprocess.TimeoutExpired:
-                server.kill()
+            stop_server(server)
 
     base_med = statistics.median(results[configs[0][0]])
     n = len(next(iter(results.values())))

@@ -11,10 +11,8 @@ import math
 import os
 import subprocess
 import sys
-import time
 from pathlib import Path
 
-import numpy as np
 import pytest
 
 from rollover.cli import main
@@ -253,40 +251,19 @@ def test_report_unwritable_path_is_a_one_line_error(tmp_path, capsys):
 
 
 # ---- serve ------------------------------------------------------------------------------------------
-def _free_port():
-    import socket
-
-    with socket.socket() as sock:
-        sock.bind(("127.0.0.1", 0))
-        return sock.getsockname()[1]
-
-
 def test_serve_starts_the_dashboard():
-    import urllib.request
+    from dashboards.serving import free_port, stop_server, wait_until_serving
 
-    port = _free_port()
+    port = free_port()
     env = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
     proc = subprocess.Popen([sys.executable, "-m", "rollover", "serve", "--port", str(port)], cwd=ROOT, env=env,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
-        deadline = time.monotonic() + 90
-        page = None
-        while time.monotonic() < deadline and proc.poll() is None:
-            try:
-                with urllib.request.urlopen(f"http://127.0.0.1:{port}/app", timeout=10) as resp:
-                    page = resp.read().decode("utf-8")
-                    break
-            except OSError:
-                time.sleep(0.5)
-        assert proc.poll() is None, proc.communicate()[1][-2000:]
-        assert page is not None and "Coach tripped rollover" in page
+        page = wait_until_serving(f"http://127.0.0.1:{port}/app", proc, timeout=90)
+        assert proc.poll() is None
+        assert "Coach tripped rollover" in page
     finally:
-        proc.terminate()
-        try:
-            proc.wait(timeout=15)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            proc.wait()
+        stop_server(proc, timeout=15)
 
 
 def test_serve_bad_port(capsys):

@@ -7,14 +7,13 @@ its HTML, after dragging the real slider handles with the mouse.
 """
 from __future__ import annotations
 
-import socket
 import subprocess
-import sys
 import time
-import urllib.request
 from pathlib import Path
 
 import pytest
+
+from dashboards.serving import free_port, panel_serve_command, stop_server, wait_until_serving
 
 pytestmark = pytest.mark.browser
 
@@ -38,40 +37,20 @@ READY_JS = ("() => window.Bokeh && Bokeh.documents.length > 0 && "
             "Bokeh.documents[0].get_model_by_name('obstacle_vy0:current') != null")
 
 
-def _free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
 @pytest.fixture(scope="module")
 def server(tmp_path_factory):
     """``panel serve app.py`` on a free localhost port; yields (base URL, log path)."""
-    port = _free_port()
+    port = free_port()
     log = tmp_path_factory.mktemp("panel") / "serve.log"
     with open(log, "w") as out:
-        proc = subprocess.Popen(
-            [sys.executable, "-m", "panel", "serve", "app.py", "--port", str(port), "--address", "127.0.0.1",
-             f"--allow-websocket-origin=127.0.0.1:{port}"],
-            cwd=ROOT, stdout=out, stderr=subprocess.STDOUT)
+        proc = subprocess.Popen(panel_serve_command("app.py", port=port), cwd=ROOT, stdout=out,
+                                stderr=subprocess.STDOUT)
     base = f"http://127.0.0.1:{port}"
     try:
-        deadline = time.time() + 60
-        while True:
-            try:
-                urllib.request.urlopen(f"{base}/app", timeout=5).read()
-                break
-            except Exception:  # noqa: BLE001 - not up yet
-                if proc.poll() is not None or time.time() > deadline:
-                    raise RuntimeError(f"panel serve did not start: {log.read_text()[-2000:]}")
-                time.sleep(0.3)
+        wait_until_serving(f"{base}/app", proc, describe=lambda: log.read_text()[-2000:])
         yield base, log
     finally:
-        proc.terminate()
-        try:
-            proc.wait(timeout=10)
-        except subprocess.TimeoutExpired:
-            proc.kill()
+        stop_server(proc)
 
 
 class Session:

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from rollover import OUTSIDE_MODEL, Coach, Scenario, from_kmh, to_kmh
+from rollover import OUTSIDE_MODEL, Scenario, from_kmh, to_kmh
 
 
 def test_table_rows_and_units():
