@@ -26,6 +26,7 @@ from .equations import (
     _normal_force_quadratic, _pivot_cg_velocity, _pivot_energy_constant, _pivot_roll_rate, _rollover_margin,
     _trip_roll_rate,
 )
+from .trip_flight import certified_b_landing, released_corner_level_bound
 from .flight import (
     _safe_step_search, corner_height_rate, emerge_bracket, released_corner_height, released_corner_terms, rising_step,
     local_safe_step, safe_step,
@@ -53,6 +54,8 @@ class BodyArrays:
         self.corner_w = (-self.pivot_height, self.roof_above_cg, self.roof_above_cg, -self.pivot_height)
         self.corner_radius = tuple(np.hypot(u, w) for u, w in zip(self.corner_u, self.corner_w))
         self.corner_angle_offset = tuple(np.arctan2(-w, u) for u, w in zip(self.corner_u, self.corner_w))
+        #: :func:`.trip_flight.released_corner_level_bound` [m] (the certified trip flights)
+        self.released_level_bound = released_corner_level_bound(track, self.pivot_height)
 
     def take(self, idx):
         """The vehicles ``idx``: the derived arrays are sliced, not computed again (same values)."""
@@ -66,6 +69,7 @@ class BodyArrays:
         out.corner_u, out.corner_w = (half, half, neg_half, neg_half), (down, up, up, down)
         out.corner_radius = (r_low, r_high, r_high, r_low)
         out.corner_angle_offset = tuple(a[idx] for a in self.corner_angle_offset)
+        out.released_level_bound = self.released_level_bound[idx]
         return out
 
     def scalar_body(self, i):
@@ -342,8 +346,11 @@ def _pivot_a_then(b, roll, omega, first, route, want_dip):
         ra = radius_a[i]
         z_g = ra * np.sin(th)
         v_y, v_z = _pivot_cg_velocity(om, th, ra)
-        t_emerge, dips = _emerge_times(bi, z_g, v_z, roll0, om)
-        t, corner, conv = _flight_first_contact(bi, z_g, v_z, roll0, om, t_emerge)
+        if want_dip:     # the motion at V2: its flags need the re-emergence of A, so the general search
+            t_emerge, dips = _emerge_times(bi, z_g, v_z, roll0, om)
+            t, corner, conv = _flight_first_contact(bi, z_g, v_z, roll0, om, t_emerge)
+        else:
+            t, corner, conv = _flight_landing(bi, z_g, v_z, roll0, om)
         roll_l = roll0 + om * t
         sr, cr = np.sin(roll_l), np.cos(roll_l)
         vz_land = v_z - bi.g * t
@@ -370,6 +377,21 @@ def _pivot_a_then(b, roll, omega, first, route, want_dip):
             a_below[i] = np.where(on_b, _a_below_at_b_landing(bi, sr, cr), 0.0)
     return dict(margin=margin, settled=settled, route=route, again=again, roll=new_roll, omega=new_omega,
                 dip=dip, a_below=a_below)
+
+
+def _flight_landing(b, cg_z, v_z, roll0, omega):
+    """First contact (t, corner, converged) of the flights after a lift-off of the pivot about A: the
+    certified landing on B of :mod:`.trip_flight` where it applies, the general search elsewhere."""
+    n = cg_z.size
+    t, ok = certified_b_landing(b, cg_z, v_z, roll0, omega)
+    corner, conv = np.where(ok, CORNER_B, -1), ok.copy()
+    rest = np.flatnonzero(~ok)
+    if rest.size:
+        br = b.take(rest) if rest.size < n else b
+        t_emerge, _ = _emerge_times(br, cg_z[rest], v_z[rest], roll0[rest], omega[rest])
+        t[rest], corner[rest], conv[rest] = _flight_first_contact(br, cg_z[rest], v_z[rest], roll0[rest],
+                                                                  omega[rest], t_emerge)
+    return t, corner, conv
 
 
 def _impact_margin(b, corner, sin_roll, cos_roll, v_y, v_z, omega):
