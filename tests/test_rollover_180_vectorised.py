@@ -13,7 +13,9 @@ from rollover.rollover_180 import (
     FLAG_LIFT_OFF_DIP, FLAG_SUNK_AT_LANDING, ROUTE_LIFT_OFF_TRIP, ROUTE_SIDE_LANDING, V2_IMPOSSIBLE,
     V2Solution, critical_velocity_180, critical_velocity_180_solution,
 )
-from rollover.rollover_180.vectorised import CHUNK, REASON_TEXTS, V2_INVALID, V2ArraySolution, illinois
+from rollover.rollover_180.vectorised import (
+    CHUNK, REASON_TEXTS, V2_INVALID, V2ArraySolution, chandrupatla, check_workers, illinois,
+)
 
 G = 9.81
 
@@ -212,6 +214,56 @@ def test_illinois_finds_roots_to_the_tolerance():
     root, ok = illinois(f, lo, f(np.arange(4), lo)[0], hi, f(np.arange(4), hi)[0], xtol=1e-15, rtol=1e-15)
     assert ok.all()
     assert np.allclose(root, np.cbrt(target), rtol=4e-15, atol=0)
+
+
+def test_chandrupatla_finds_roots_to_the_tolerance_in_fewer_steps():
+    """The V2 root finder against brentq, on smooth roots and on a jump (bisection must take over)."""
+    from scipy.optimize import brentq
+    funcs = [lambda x: x**3 - 2.0, lambda x: np.exp(x) - 3.0, lambda x: np.sin(x) - 0.3,
+             lambda x: np.tanh(5.0 * (x - 1.2)), lambda x: np.where(x < 0.7, -1.0, 1.0)]
+    calls = [0]
+
+    def f(idx, x):
+        calls[0] += 1
+        out = np.empty_like(x)
+        for k, fn in enumerate(funcs):
+            out[idx == k] = fn(x[idx == k])
+        return out, np.ones(x.size, dtype=bool)
+    lo, hi = np.array([1.0, 0.5, 0.0, 1.0, 0.0]), np.array([1.3, 1.2, 0.32, 1.3, 1.0])
+    every = np.arange(5)
+    args = (lo, f(every, lo)[0], hi, f(every, hi)[0])
+    calls[0] = 0
+    root, ok = chandrupatla(f, *args, xtol=1e-13, rtol=1e-13)
+    n_chandrupatla = calls[0]
+    assert ok.all()
+    for k, fn in enumerate(funcs[:4]):
+        assert root[k] == pytest.approx(brentq(fn, lo[k], hi[k], xtol=1e-15), rel=3e-13, abs=0)
+    assert abs(root[4] - 0.7) < 1e-12
+    calls[0] = 0
+    illinois(f, *args, xtol=1e-13, rtol=1e-13)
+    assert n_chandrupatla < calls[0]
+
+
+def test_workers_give_the_same_numbers(monkeypatch):
+    """Chunks in two processes: the same values, statuses and reasons as in this process."""
+    import rollover.rollover_180.vectorised as vmod
+    monkeypatch.setattr(vmod, "PARALLEL_MIN", 100)
+    cols = random_vehicles(400, seed=21)
+    kw = dict(roll_inertia=cols[3], mass=cols[4], g=G, trip_height=cols[5])
+    one = critical_velocity_180_solution(*cols[:3], **kw)
+    two = critical_velocity_180_solution(*cols[:3], workers=2, **kw)
+    np.testing.assert_array_equal(one.value, two.value)
+    np.testing.assert_array_equal(one.status, two.status)
+    np.testing.assert_array_equal(one.reason, two.reason)
+    np.testing.assert_array_equal(critical_velocity_180(*cols[:3], workers=-1, **kw), one.value)
+
+
+@pytest.mark.parametrize("bad, error", [(0, ValueError), (2.0, TypeError), (True, TypeError), ("2", TypeError)])
+def test_workers_is_checked(bad, error):
+    with pytest.raises(error, match="workers"):
+        check_workers(bad)
+    with pytest.raises(error, match="workers"):
+        critical_velocity_180(2.0, 1.0, 3.0, roll_inertia=1e4, mass=1e4, workers=bad)
 
 
 def test_reason_lookup_covers_every_code(compared):

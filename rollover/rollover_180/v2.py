@@ -249,7 +249,7 @@ def _solve_v2(body, backend, cvs, *, lift_off=True, use_closed_form=True):
 
 
 def critical_velocity_180(track, cg_height, body_height, *, roll_inertia, mass, g=STANDARD_GRAVITY,
-                          trip_height=0.0):
+                          trip_height=0.0, workers=1):
     r"""Critical lateral speed V2 for a 180° tripped rollover [m/s] (§3.2, eqs 32–46).
 
     The smallest lateral CG speed above CVS (eq 28) at which the coach, after the trip at A
@@ -273,6 +273,10 @@ def critical_velocity_180(track, cg_height, body_height, *, roll_inertia, mass, 
         [m/s²] (Table 1 uses 9.787).
     trip_height : float or array_like, default 0
         Curb height h [m], < H_g: H_g → H_g − h, H → H − h about the curb edge, I_xx unchanged.
+    workers : int, default 1
+        Processes for array input (−1: one per CPU; as scipy's ``workers``): the chunks of the vectorised
+        chain run side by side, with the same numbers. Used from
+        :data:`~.vectorised.PARALLEL_MIN` vehicles on; scalars ignore it.
 
     Returns
     -------
@@ -318,12 +322,14 @@ def critical_velocity_180(track, cg_height, body_height, *, roll_inertia, mass, 
     if any(np.ndim(x) for x in values):     # many vehicles: the vectorised chain (:mod:`.vectorised`)
         from .vectorised import solve_v2_arrays
         return solve_v2_arrays(track, cg_height, body_height, roll_inertia=roll_inertia, mass=mass, g=g,
-                               trip_height=trip_height).value
+                               trip_height=trip_height, workers=workers).value
+    from .vectorised import check_workers
+    check_workers(workers)
     return _scalar_solution(*values, method="analytic", lift_off=True).value
 
 
 def critical_velocity_180_solution(track, cg_height, body_height, *, roll_inertia, mass, g=STANDARD_GRAVITY,
-                                   trip_height=0.0, method="analytic", lift_off=True):
+                                   trip_height=0.0, method="analytic", lift_off=True, workers=1):
     """V2 [m/s] with its status and reason (scalars), see :func:`critical_velocity_180`.
 
     Parameters
@@ -338,6 +344,8 @@ def critical_velocity_180_solution(track, cg_height, body_height, *, roll_inerti
         landing. Then a tall body whose L_B = ω (I_xx + m (T²/4 − (H_g − h)(H − H_g))) ≤ 0 has no
         V2 at any speed (``inf``, status :data:`V2_IMPOSSIBLE`), decided without a search. With
         lift-off (the paper's model) such a body still reaches its roof, after a flight.
+    workers : int, default 1
+        As in :func:`critical_velocity_180` (array input only).
 
     Returns
     -------
@@ -367,7 +375,9 @@ def critical_velocity_180_solution(track, cg_height, body_height, *, roll_inerti
     if any(np.ndim(x) for x in values):
         from .vectorised import solve_v2_arrays   # imports this module's search constants
         return solve_v2_arrays(track, cg_height, body_height, roll_inertia=roll_inertia, mass=mass, g=g,
-                               trip_height=trip_height, method=method, lift_off=lift_off)
+                               trip_height=trip_height, method=method, lift_off=lift_off, workers=workers)
+    from .vectorised import check_workers
+    check_workers(workers)
     return _scalar_solution(*values, method=method, lift_off=lift_off)
 
 

@@ -32,7 +32,7 @@ from .flight import (
     local_safe_step, safe_step,
 )
 
-__all__ = ["BodyArrays", "margin_at", "illinois", "R_NONE", "R_SIDE", "R_PIVOT", "R_TRIP"]
+__all__ = ["BodyArrays", "margin_at", "illinois", "chandrupatla", "R_NONE", "R_SIDE", "R_PIVOT", "R_TRIP"]
 
 #: Route codes (index into :data:`.vectorised.ROUTES`).
 R_NONE, R_SIDE, R_PIVOT, R_TRIP = 0, 1, 2, 3
@@ -240,6 +240,58 @@ def illinois(func, lo, f_lo, hi, f_hi, *, xtol, rtol, max_iter=_MAX_ROOT_ITER):
             act, lo, f_lo, hi, f_hi, side = act[keep], lo[keep], f_lo[keep], hi[keep], f_hi[keep], side[keep]
     conv_out[act] = False
     root[act] = hi
+    return root, conv_out
+
+
+def chandrupatla(func, lo, f_lo, hi, f_hi, *, xtol, rtol, max_iter=_MAX_ROOT_ITER):
+    """Vectorised Chandrupatla root finder: inverse quadratic interpolation where the last three points
+    make it safe, bisection otherwise [3]_ (fewer evaluations than :func:`illinois` on smooth functions).
+
+    Same interface as :func:`illinois`: ``func(idx, x)`` → (f, ok) on the active elements ``idx``;
+    f_lo < 0 ≤ f_hi (NaN counts as < 0). Stops per element when the bracket is narrower than about
+    xtol + rtol |x| or f = 0. Returns (root, converged).
+
+    References
+    ----------
+    .. [3] Chandrupatla, T. R. A new hybrid quadratic/bisection algorithm for finding the zero of a
+       nonlinear function without using derivatives. Adv. Eng. Softw. 1997, 28, 145–149.
+    """
+    n = lo.size
+    root, conv_out = hi.copy(), np.ones(n, dtype=bool)
+    # x1 the newest point, x2 the other end of the bracket, x3 the point before
+    x1, f1, x2, f2 = hi.copy(), f_hi.copy(), lo.copy(), f_lo.copy()
+    x3, f3 = x2.copy(), f2.copy()
+    t = np.full(n, 0.5)
+    act = np.arange(n)
+    for _ in range(max_iter):
+        xt = x1 + t * (x2 - x1)
+        ft, ok = func(act, xt)
+        conv_out[act[~ok]] = False
+        ft = np.where(np.isnan(ft), -1.0, ft)          # NaN counts as < 0, as in the scalar searches
+        same = (ft >= 0.0) == (f1 >= 0.0)
+        x3, f3 = np.where(same, x1, x2), np.where(same, f1, f2)
+        x2, f2 = np.where(same, x2, x1), np.where(same, f2, f1)
+        x1, f1 = xt, ft
+        better = np.abs(f1) < np.abs(f2)
+        xm = np.where(better, x1, x2)
+        tol = 0.5 * (xtol + rtol * np.abs(xm))
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            tl = tol / np.abs(x2 - x1)
+            xi, phi = (x1 - x2) / (x3 - x2), (f1 - f2) / (f3 - f2)
+            iqi = (phi * phi < xi) & ((1.0 - phi) ** 2 < 1.0 - xi)
+            t_iqi = (f1 / (f2 - f1) * f3 / (f2 - f3)
+                     + (x3 - x1) / (x2 - x1) * f1 / (f3 - f1) * f2 / (f3 - f2))
+        done = (tl > 0.5) | (f1 == 0.0) | ~ok
+        if done.any():
+            root[act[done]] = np.where(f1[done] == 0.0, x1[done], xm[done])
+            keep = ~done
+            act, x1, f1, x2, f2, x3, f3, tl, iqi, t_iqi = (
+                a[keep] for a in (act, x1, f1, x2, f2, x3, f3, tl, iqi, t_iqi))
+        if act.size == 0:
+            break
+        t = np.clip(np.where(iqi & np.isfinite(t_iqi), t_iqi, 0.5), tl, 1.0 - tl)
+    conv_out[act] = False
+    root[act] = np.where(np.abs(f1) < np.abs(f2), x1, x2)
     return root, conv_out
 
 

@@ -28,11 +28,12 @@ References
 """
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 
 import numpy as np
 
-from .._validation import check_broadcast, check_real, check_rigid_body
+from .._validation import check_broadcast, check_integer, check_real, check_rigid_body
 from ..critical_speed import critical_sliding_velocity
 from .body import Body
 from .constants import (
@@ -40,13 +41,15 @@ from .constants import (
     V2_STATUS_REASONS,
 )
 from .equations import _side_landing_angular_momentum_factor
-from .vector_chain import R_SIDE, BodyArrays, illinois, margin_at
+from .vector_chain import R_SIDE, BodyArrays, chandrupatla, illinois, margin_at
 
-__all__ = ["V2ArraySolution", "CHUNK", "SCALAR_BELOW", "ROUTES", "REASON_TEXTS", "V2_INVALID", "solve_v2_arrays",
+__all__ = ["V2ArraySolution", "CHUNK", "PARALLEL_MIN", "SCALAR_BELOW", "check_workers", "chandrupatla", "ROUTES", "REASON_TEXTS", "V2_INVALID", "solve_v2_arrays",
            "margin_at", "illinois"]
 
 #: Elements per chunk (bounds the memory of a call).
 CHUNK = 65536
+#: With ``workers`` > 1, fewer finite vehicles than this stay in this process (a pool costs ~10–50 ms).
+PARALLEL_MIN = 4096
 #: Fewer (finite) vehicles than this in a chunk go one by one through the scalar path (same numbers): the
 #: array calls of a V2 search cost ~2 ms per round whatever their length, a scalar V2 ~1.5 ms.
 SCALAR_BELOW = 96
@@ -245,7 +248,7 @@ def _lift_off_bands(b, cvs, v_lift, v_trip, eps, growth, n_mid, limit_factor):
         def margin(idx, x):
             m = margin_at(bn.take(idx), x)
             return m.margin, m.settled
-        r, ok = illinois(margin, lo[need], f_lo[need], hi[need], f_hi[need], xtol=1e-13, rtol=1e-13)
+        r, ok = chandrupatla(margin, lo[need], f_lo[need], hi[need], f_hi[need], xtol=1e-13, rtol=1e-13)
         root[need] = r
         fallback[need[~ok]] = True
     done = np.flatnonzero(bracketed & ~fallback)
@@ -261,11 +264,40 @@ def _lift_off_bands(b, cvs, v_lift, v_trip, eps, growth, n_mid, limit_factor):
                 v_limit=v_limit), fallback
 
 
+def check_workers(workers):
+    """``workers`` as a count of processes ≥ 1 (−1: one per CPU, as in scipy), ``ValueError``/``TypeError``
+    naming the parameter otherwise."""
+    if isinstance(workers, (int, np.integer)) and not isinstance(workers, (bool, np.bool_)) and workers == -1:
+        return max(1, os.cpu_count() or 1)
+    return check_integer("workers", workers, 1, 1024)
+
+
+def _chunk_tasks(good, n_workers):
+    """Index chunks of the finite elements: at most :data:`CHUNK`, and at least one per worker."""
+    size = CHUNK
+    if n_workers > 1 and good.size >= PARALLEL_MIN:
+        size = min(CHUNK, -(-good.size // n_workers))
+    return [good[c0:c0 + size] for c0 in range(0, good.size, size)]
+
+
+def _process_pool(n_workers):
+    """A pool of ``n_workers`` processes: forked (cheap, nothing to import again) from a single-threaded
+    process, spawned otherwise (forking a process with threads, e.g. a server, can deadlock)."""
+    import multiprocessing
+    import threading
+    from concurrent.futures import ProcessPoolExecutor
+    method = "fork" if ("fork" in multiprocessing.get_all_start_methods()
+                        and threading.active_count() == 1) else "spawn"
+    return ProcessPoolExecutor(max_workers=n_workers, mp_context=multiprocessing.get_context(method))
+
+
 def solve_v2_arrays(track, cg_height, body_height, *, roll_inertia, mass, g, trip_height,
-                    method="analytic", lift_off=True):
+                    method="analytic", lift_off=True, workers=1):
     """V2 of §3.2 for arrays of vehicles (broadcast), as :class:`V2ArraySolution`.
 
     The engine of :func:`critical_velocity_180` / :func:`critical_velocity_180_solution` for array input.
+    With ``workers`` > 1 and at least :data:`PARALLEL_MIN` vehicles the chunks run in that many processes
+    (the same function on each chunk, so the same numbers).
     """
     from .v2 import _NO_SIDE_ROLL, _V_LIMIT_FACTOR
     arrays, finite = _check_arrays((track, cg_height, body_height, roll_inertia, mass, g, trip_height))
@@ -281,11 +313,18 @@ def solve_v2_arrays(track, cg_height, body_height, *, roll_inertia, mass, g, tri
     fallback_idx = []
     n_scalar = 0
     good = np.flatnonzero(finite)
-    for c0 in range(0, good.size, CHUNK):
-        idx = good[c0:c0 + CHUNK]
-        p = [a[idx] for a in flat]
-        if method == "analytic" and idx.size >= SCALAR_BELOW:
-            res, fb = _solve_chunk(p, bool(lift_off))
+    n_workers = check_workers(workers)
+    tasks = _chunk_tasks(good, n_workers)
+    vectorised = [method == "analytic" and idx.size >= SCALAR_BELOW for idx in tasks]
+    jobs = [([a[idx] for a in flat], bool(lift_off)) for idx, vec in zip(tasks, vectorised) if vec]
+    if n_workers > 1 and len(jobs) > 1:
+        with _process_pool(min(n_workers, len(jobs))) as pool:
+            solved = iter(list(pool.map(_solve_chunk, *zip(*jobs))))
+    else:
+        solved = (_solve_chunk(*job) for job in jobs)
+    for idx, vec in zip(tasks, vectorised):
+        if vec:
+            res, fb = next(solved)
         else:     # the ODE cross-check has no vectorised form; a few vehicles are faster one by one
             res, fb = None, np.ones(idx.size, dtype=bool)
             n_scalar += idx.size
