@@ -398,11 +398,10 @@ def _pivot_a_then(b, roll, omega, first, route, want_dip):
         ra = radius_a[i]
         z_g = ra * np.sin(th)
         v_y, v_z = _pivot_cg_velocity(om, th, ra)
-        if want_dip:     # the motion at V2: its flags need the re-emergence of A, so the general search
+        t_emerge = dips = None
+        if want_dip:     # the motion at V2: its flags need the re-emergence of A everywhere
             t_emerge, dips = _emerge_times(bi, z_g, v_z, roll0, om)
-            t, corner, conv = _flight_first_contact(bi, z_g, v_z, roll0, om, t_emerge)
-        else:
-            t, corner, conv = _flight_landing(bi, z_g, v_z, roll0, om)
+        t, corner, conv = _flight_landing(bi, z_g, v_z, roll0, om, t_emerge)
         roll_l = roll0 + om * t
         sr, cr = np.sin(roll_l), np.cos(roll_l)
         vz_land = v_z - bi.g * t
@@ -431,16 +430,20 @@ def _pivot_a_then(b, roll, omega, first, route, want_dip):
                 dip=dip, a_below=a_below)
 
 
-def _flight_landing(b, cg_z, v_z, roll0, omega):
+def _flight_landing(b, cg_z, v_z, roll0, omega, t_emerge=None):
     """First contact (t, corner, converged) of the flights after a lift-off of the pivot about A: the
-    certified landing on B of :mod:`.trip_flight` where it applies, the general search elsewhere."""
+    certified landing on B of :mod:`.trip_flight` where it applies, the general search elsewhere
+    (from the re-emergence times ``t_emerge`` of A [s] when they are known already)."""
     n = cg_z.size
     t, ok = certified_b_landing(b, cg_z, v_z, roll0, omega)
     corner, conv = np.where(ok, CORNER_B, -1), ok.copy()
     rest = np.flatnonzero(~ok)
     if rest.size:
         br = b.take(rest) if rest.size < n else b
-        t_emerge, _ = _emerge_times(br, cg_z[rest], v_z[rest], roll0[rest], omega[rest])
+        if t_emerge is None:
+            t_emerge = np.full(n, np.nan)
+            t_emerge[rest] = _emerge_times(br, cg_z[rest], v_z[rest], roll0[rest], omega[rest])[0]
+        t_emerge = t_emerge[rest]
         t[rest], corner[rest], conv[rest] = _flight_first_contact(br, cg_z[rest], v_z[rest], roll0[rest],
                                                                   omega[rest], t_emerge)
     return t, corner, conv
