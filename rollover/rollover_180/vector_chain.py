@@ -26,7 +26,7 @@ from .equations import (
     _normal_force_quadratic, _pivot_cg_velocity, _pivot_energy_constant, _pivot_roll_rate, _rollover_margin,
     _trip_roll_rate,
 )
-from .trip_flight import certified_b_landing, released_corner_level_bound
+from .certified_landing import certified_b_landing, released_corner_level_bound
 from .flight import (
     _safe_step_search, corner_height_rate, emerge_bracket, released_corner_height, released_corner_terms, rising_step,
     local_safe_step, safe_step,
@@ -54,7 +54,7 @@ class BodyArrays:
         self.corner_w = (-self.pivot_height, self.roof_above_cg, self.roof_above_cg, -self.pivot_height)
         self.corner_radius = tuple(np.hypot(u, w) for u, w in zip(self.corner_u, self.corner_w))
         self.corner_angle_offset = tuple(np.arctan2(-w, u) for u, w in zip(self.corner_u, self.corner_w))
-        #: :func:`.trip_flight.released_corner_level_bound` [m] (the certified trip flights)
+        #: :func:`.certified_landing.released_corner_level_bound` [m] (the certified trip flights)
         self.released_level_bound = released_corner_level_bound(track, self.pivot_height)
 
     def take(self, idx):
@@ -432,7 +432,7 @@ def _pivot_a_then(b, roll, omega, first, route, want_dip):
 
 def _flight_landing(b, cg_z, v_z, roll0, omega, t_emerge=None):
     """First contact (t, corner, converged) of the flights after a lift-off of the pivot about A: the
-    certified landing on B of :mod:`.trip_flight` where it applies, the general search elsewhere
+    certified landing on B of :mod:`.certified_landing` where it applies, the general search elsewhere
     (from the re-emergence times ``t_emerge`` of A [s] when they are known already)."""
     n = cg_z.size
     t, ok = certified_b_landing(b, cg_z, v_z, roll0, omega)

@@ -1,4 +1,4 @@
-"""The certified first contact of a flight released at the trip (rollover.rollover_180.trip_flight).
+"""The certified first contact of a flight released at the trip (rollover.rollover_180.certified_landing).
 
 Checks the algebra of the module docstring with sympy, the monotonicity facts the certificate rests on,
 the rigour of the released-corner bound, and that wherever the certificate answers, the general
@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from rollover.rollover_180 import trip_flight as tf
+from rollover.rollover_180 import certified_landing as tf
 from rollover.rollover_180 import vector_chain as vc
 from rollover.rollover_180.constants import CORNER_A, CORNER_B, CORNER_C
 from rollover.rollover_180.equations import pivot_cg_velocity, trip_roll_rate
@@ -116,9 +116,44 @@ def test_certified_landing_is_the_general_search_landing():
     assert (roll_land > math.pi / 2).sum() > 100 and (roll_land < math.pi / 2).sum() > 100
 
 
-def test_no_certificate_away_from_a_trip_release():
-    """A release at another roll (a lift-off during the pivot, or again after a landing on A) is left to
-    the general search."""
+def _pivot_releases(n, seed):
+    """Releases of the pivot about A at a roll φ0 in (0, π/2) (lift-offs during the pivot, or again after a
+    landing on A): CG at R1 sin θ0 above A, velocity ω R1 (sin θ0, cos θ0), θ0 = θ10 + φ0."""
+    b, _, _, _, omega = _trip_flights(n, seed)
+    rng = np.random.default_rng(seed + 1)
+    roll0 = rng.uniform(0.0, 0.5 * math.pi, n)
+    theta0 = b.corner_angle_offset[CORNER_A] + roll0
+    radius = b.corner_radius[CORNER_A]
+    omega = omega * rng.uniform(0.2, 1.5, n)
+    return b, radius * np.sin(theta0), omega * radius * np.cos(theta0), roll0, omega
+
+
+@pytest.mark.parametrize("make", [_trip_flights, _pivot_releases])
+def test_certified_landing_agrees_with_the_general_search_everywhere(make):
+    """Trip releases and releases during the pivot: wherever the certificate answers, the general search
+    lands on B at the same time; where the general search lands elsewhere, the certificate is silent."""
+    b, z, v_z, roll0, omega = make(4000, seed=5)
+    t_cert, ok = tf.certified_b_landing(b, z, v_z, roll0, omega)
+    t_emerge, _ = vc._emerge_times(b, z, v_z, roll0, omega)
+    t_gen, corner, conv = vc._flight_first_contact(b, z, v_z, roll0, omega, t_emerge)
+    assert np.all(conv[ok]) and np.all(corner[ok] == CORNER_B)
+    np.testing.assert_allclose(t_cert[ok], t_gen[ok], rtol=1e-12, atol=0.0)
+    assert ok.sum() > 400
+    assert not np.any(ok & (corner != CORNER_B))
+    assert (corner == CORNER_C).sum() + (corner == CORNER_A).sum() > 50       # the silent cases occur
+
+
+def test_sunk_release_during_the_pivot_is_certified():
+    """Past the top (cos θ0 < 0) with A dipping (case 7), B and C searched from the release."""
+    b, z, v_z, roll0, omega = _pivot_releases(4000, seed=8)
+    sunk = (v_z < 0) & (0.5 * b.g / omega**2 > 0.5 * z)
+    t_cert, ok = tf.certified_b_landing(b, z, v_z, roll0, omega)
+    assert sunk.sum() > 200 and ok[sunk].mean() > 0.5
+
+
+def test_no_certificate_for_a_release_at_or_past_the_side():
     b, z, v_z, roll0, omega = _trip_flights(50, seed=2)
-    t, ok = tf.certified_b_landing(b, z, v_z, roll0 + 0.1, omega)
+    t, ok = tf.certified_b_landing(b, z, v_z, np.full(50, 0.5 * math.pi), omega)
     assert not ok.any() and np.isnan(t).all()
+    t, ok = tf.certified_b_landing(b, z, v_z, roll0, -omega)
+    assert not ok.any()
