@@ -138,6 +138,29 @@ def test_screen_dataframe_equals_csv_path(vehicles, tmp_path):
     assert direct["line"].tolist() == list(range(2, 2 + len(table)))
 
 
+def test_workers_give_the_same_rows(vehicles, tmp_path, monkeypatch):
+    """``--workers 2`` (V2 in two processes): the same result file byte for byte."""
+    import rollover.rollover_180.vectorised as vmod
+    monkeypatch.setattr(vmod, "PARALLEL_MIN", 2)
+    monkeypatch.setattr(vmod, "SCALAR_BELOW", 1)
+    assert run_screen(_parse([str(vehicles), "-o", str(tmp_path / "one.csv")]), io.StringIO()) == 1
+    assert run_screen(_parse([str(vehicles), "-o", str(tmp_path / "two.csv"), "--workers", "2"]),
+                      io.StringIO()) == 1
+    assert (tmp_path / "one.csv").read_bytes() == (tmp_path / "two.csv").read_bytes()
+    table = pd.read_csv(vehicles)
+    pd.testing.assert_frame_equal(screen(table, workers=2), screen(table), check_exact=True)
+    for bad in ("0", "-2"):
+        err = io.StringIO()
+        assert run_screen(_parse([str(vehicles), "-o", str(tmp_path / "n.csv"), "--workers", bad]), err) == 2
+        assert "--workers must be >= 1" in err.getvalue()
+    err = io.StringIO()
+    assert run_screen(_parse([str(vehicles), "-o", str(tmp_path / "n.csv"), "--workers", "2", "--dask"]), err) == 2
+    assert "--dask" in err.getvalue()
+    with pytest.raises(ValueError, match="workers"):
+        screen(table, workers=0)
+    assert not (tmp_path / "n.csv").exists()
+
+
 def test_streaming_tiny_chunks_equals_one_chunk(vehicles, tmp_path):
     screen_csv(vehicles, tmp_path / "one.csv", chunk_rows=10**6, lateral_speed=5.0, stderr=io.StringIO())
     one = (tmp_path / "one.csv").read_bytes()

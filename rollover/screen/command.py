@@ -23,6 +23,9 @@ def add_screen_arguments(parser):
                         help="lateral speed V_y0 [km/h] for the outcome_at_vy0 column")
     parser.add_argument("--chunk-rows", metavar="N", type=int, default=100_000,
                         help="rows per chunk (memory bound; default 100000)")
+    parser.add_argument("--workers", metavar="N", type=int, default=1,
+                        help="processes for V2 (-1: one per CPU; default 1; not with --dask, whose scheduler "
+                             "decides)")
     parser.add_argument("--dask", action="store_true",
                         help="read and compute with dask.dataframe (needs the [dask] extra)")
     parser.add_argument("--html", metavar="FILE", default=None,
@@ -44,6 +47,13 @@ def run_screen(args, stderr, *, html_writer=None):
     if args.chunk_rows < 1:
         print(f"{prog}: error: --chunk-rows must be >= 1 (got {args.chunk_rows})", file=stderr)
         return 2
+    if args.workers != -1 and args.workers < 1:
+        print(f"{prog}: error: --workers must be >= 1, or -1 for one per CPU (got {args.workers})", file=stderr)
+        return 2
+    if args.workers != 1 and args.dask:
+        print(f"{prog}: error: --workers is for the plain path; with --dask the Dask scheduler decides",
+              file=stderr)
+        return 2
     if args.html is not None and html_writer is None:
         print(f"{prog}: error: --html needs the dashboards package (no report writer given)", file=stderr)
         return 2
@@ -58,7 +68,7 @@ def run_screen(args, stderr, *, html_writer=None):
             summary = screen_dask(args.vehicles, args.output, lateral_speed=vy0, html=args.html, stderr=stderr)
         else:
             summary = screen_csv(args.vehicles, args.output, lateral_speed=vy0, chunk_rows=args.chunk_rows,
-                                 html=args.html, stderr=stderr)
+                                 html=args.html, stderr=stderr, workers=args.workers)
         if args.html is not None:
             html_writer(summary)
     except ImportError as exc:

@@ -20,6 +20,7 @@ from ..critical_speed import K1_CORRECTED, K1_UNIFORM, critical_sliding_velocity
 from ..geometry import effective_k1, roll_inertia_from_k1, static_stability_factor
 from ..rollover_180 import (FLAG_LIFT_OFF_DIP, FLAG_SUNK_AT_LANDING, OUTCOME_ROOF, OUTCOME_SIDE, OUTCOME_UPRIGHT,
                             critical_velocity_180_solution)
+from ..rollover_180.vectorised import check_workers
 from ..scenario import to_kmh
 from .columns import CURB_HEIGHTS, _curb_tag, check_columns
 from .validate import _validate
@@ -70,7 +71,7 @@ def threshold_outcome(lateral_speed, cvs, v2):
 
 
 # ---- V2: the one adapter --------------------------------------------------------------------------
-def _v2_arrays(track, cg_height, body_height, roll_inertia, mass, g, trip_height):
+def _v2_arrays(track, cg_height, body_height, roll_inertia, mass, g, trip_height, workers=1):
     """V2 [m/s], route and flags for arrays of vehicles (1-d, same length, already validated).
 
     The one place the screen calls the §3.2 model: one call of the vectorised
@@ -78,6 +79,7 @@ def _v2_arrays(track, cg_height, body_height, roll_inertia, mass, g, trip_height
     (``ValueError``, ``RuntimeError``), the vehicles go one at a time, so a vehicle the model fails on
     (e.g. "flight landing not found") gets NaN, route "" and the message as its flag, and the others are
     unaffected; :func:`screen` then marks its row bad (own trip) or keeps the flag (a curb V2).
+    ``workers`` processes share the vectorised call (``critical_velocity_180_solution(workers=...)``).
 
     Returns
     -------
@@ -88,7 +90,7 @@ def _v2_arrays(track, cg_height, body_height, roll_inertia, mass, g, trip_height
     args = (track, cg_height, body_height)
     kw = dict(roll_inertia=roll_inertia, mass=mass, g=g, trip_height=trip_height)
     try:
-        sol = critical_velocity_180_solution(*args, **kw)
+        sol = critical_velocity_180_solution(*args, workers=workers, **kw)
     except (ValueError, RuntimeError):
         return _v2_one_by_one(*args, **kw)
     value = np.asarray(sol.value, dtype=float)
@@ -126,7 +128,7 @@ def _v2_one_by_one(track, cg_height, body_height, *, roll_inertia, mass, g, trip
 
 
 # ---- the array function ----------------------------------------------------------------------------
-def _screen_frame(table, lateral_speed, lines):
+def _screen_frame(table, lateral_speed, lines, workers=1):
     """The results of ``table`` (one row per vehicle) with CSV line numbers ``lines``."""
     n = len(table)
     names, x, reasons = _validate(table)
@@ -153,7 +155,7 @@ def _screen_frame(table, lateral_speed, lines):
     trips = np.concatenate([ht] + [np.full(k, c) for c in CURB_HEIGHTS])
     rep = 1 + len(CURB_HEIGHTS)
     v2, route, flags = _v2_arrays(np.tile(t, rep), np.tile(hg, rep), np.tile(h, rep), np.tile(inertia, rep),
-                                  np.tile(m, rep), np.tile(g, rep), trips)
+                                  np.tile(m, rep), np.tile(g, rep), trips, workers)
     res["v2"], v2_route, v2_flags = v2[:k], route[:k], flags[:k]
     for j, c in enumerate(CURB_HEIGHTS, start=1):
         tag = _curb_tag(c)
@@ -211,7 +213,7 @@ def _check_lateral_speed(lateral_speed):
     return v
 
 
-def screen(table, *, lateral_speed=None):
+def screen(table, *, lateral_speed=None, workers=1):
     """Critical speeds of every vehicle of ``table``, one result row per vehicle.
 
     Parameters
@@ -222,6 +224,8 @@ def screen(table, *, lateral_speed=None):
         g [m/s²]). Text cells are allowed (a non-numeric one makes its row bad).
     lateral_speed : float, optional
         V_y0 [m/s] for the ``outcome_at_vy0`` column (:func:`threshold_outcome`).
+    workers : int, default 1
+        Processes for V2 (−1: one per CPU), as in :func:`~rollover.rollover_180.critical_velocity_180`.
 
     Returns
     -------
@@ -255,13 +259,14 @@ def screen(table, *, lateral_speed=None):
         raise TypeError(f"table must be a pandas.DataFrame (got {type(table).__name__})")
     lateral_speed = _check_lateral_speed(lateral_speed)
     check_columns(table.columns)
-    return _screen_frame(table, lateral_speed, np.arange(len(table), dtype=np.int64) + 2)
+    check_workers(workers)
+    return _screen_frame(table, lateral_speed, np.arange(len(table), dtype=np.int64) + 2, workers)
 
 
-def _screen_raw(raw, first_line, lateral_speed):
+def _screen_raw(raw, first_line, lateral_speed, workers=1):
     """Results of one raw chunk whose first row is on CSV line ``first_line`` (blank rows dropped)."""
     lines = first_line + np.arange(len(raw), dtype=np.int64)
     blank = raw.isna().all(axis=1).to_numpy() if len(raw.columns) else np.ones(len(raw), dtype=bool)
     if blank.any():
         raw, lines = raw.loc[~blank], lines[~blank]
-    return _screen_frame(raw.reset_index(drop=True), lateral_speed, lines)
+    return _screen_frame(raw.reset_index(drop=True), lateral_speed, lines, workers)

@@ -8,6 +8,7 @@ import pandas as pd
 
 from .._io import AtomicOutput
 from .columns import check_columns
+from ..rollover_180.vectorised import check_workers
 from .compute import _screen_frame, _screen_raw
 from .summary import ScreenSummary, _FleetKeeper, _note_bad, _stream
 
@@ -66,7 +67,7 @@ def _read_options():
 
 
 def screen_csv(input, output, *, lateral_speed=None, chunk_rows=100_000, progress=None, html=None,
-               stderr=None, max_messages=1000, worst_rows=100, sample_rows=5000):
+               stderr=None, max_messages=1000, worst_rows=100, sample_rows=5000, workers=1):
     """Screen a CSV file of vehicles into a CSV file of results, streaming in chunks.
 
     Memory is bounded by ``chunk_rows`` (plus, with ``html``, ``worst_rows + sample_rows`` result
@@ -93,6 +94,8 @@ def screen_csv(input, output, *, lateral_speed=None, chunk_rows=100_000, progres
         Where "line N: reason" messages and the progress bar go (default ``sys.stderr``).
     max_messages : int, default 1000
         Bad-row messages kept in the summary (all are written to ``stderr``).
+    workers : int, default 1
+        Processes for V2 of each chunk (−1: one per CPU; :func:`screen`).
 
     Returns
     -------
@@ -110,6 +113,7 @@ def screen_csv(input, output, *, lateral_speed=None, chunk_rows=100_000, progres
     lateral_speed = summary.lateral_speed
     if int(chunk_rows) < 1:
         raise ValueError(f"chunk_rows must be >= 1 (got {chunk_rows!r})")
+    check_workers(workers)
     input = Path(input)
     keeper = _FleetKeeper(worst_rows, sample_rows) if html is not None else None
     size = input.stat().st_size
@@ -124,7 +128,7 @@ def screen_csv(input, output, *, lateral_speed=None, chunk_rows=100_000, progres
             for raw in reader:
                 if header:
                     ignored = check_columns(raw.columns)
-                result = _screen_raw(raw, first_line, lateral_speed)
+                result = _screen_raw(raw, first_line, lateral_speed, workers)
                 first_line += len(raw)
                 _write_chunk(result, target, header)
                 header = False
