@@ -3,14 +3,15 @@
 Prints (all measured in this run, on seeded random coach-like vehicles with curbs and squat bodies):
 
 * vehicles/s of ``critical_velocity_180`` given arrays, and of the scalar loop over the same vehicles,
-  and their ratio (wall clock, and CPU time of the process); the largest relative difference between
-  the two and the scalar-fallback count;
+  and their ratio (wall clock, and CPU time of the process; the best of ``--repeat`` runs); the largest
+  relative difference between the two and the scalar-fallback count;
+* vehicles/s of the same array call with ``workers`` processes (wall clock, the pool's start included);
 * vehicles/s of CVS (eq 28) and SSF (T/(2 H_g)) given arrays;
 * the peak memory (tracemalloc) of V2 and CVS for 10⁶ vehicles (``--big``: also the V2 time there).
 
 Asserts nothing (shared, noisy machines).
 
-    python benchmarks/bench_v2_vectorised.py [--n-vec 20000] [--n-scalar 300] [--big]
+    python benchmarks/bench_v2_vectorised.py [--n-vec 20000] [--n-scalar 300] [--repeat 3] [--workers 2] [--big]
 """
 from __future__ import annotations
 
@@ -41,8 +42,9 @@ def vehicles(n, seed=0):
     return t_, hg, h, np.minimum(k1 * m * (t_**2 / 4 + hg**2), 0.98 * bound), m, curb
 
 
-def v2_arrays(cols):
-    return critical_velocity_180_solution(*cols[:3], roll_inertia=cols[3], mass=cols[4], g=G, trip_height=cols[5])
+def v2_arrays(cols, workers=1):
+    return critical_velocity_180_solution(*cols[:3], roll_inertia=cols[3], mass=cols[4], g=G, trip_height=cols[5],
+                                          workers=workers)
 
 
 def peak_memory(fn):
@@ -55,36 +57,54 @@ def peak_memory(fn):
     return peak, dt
 
 
+def timed(fn, repeat):
+    """(result, best wall [s], best CPU time of this process [s]) over ``repeat`` runs."""
+    walls, cpus = [], []
+    for _ in range(repeat):
+        t0, c0 = time.perf_counter(), time.process_time()
+        out = fn()
+        walls.append(time.perf_counter() - t0)
+        cpus.append(time.process_time() - c0)
+    return out, min(walls), min(cpus)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--n-vec", type=int, default=20000, help="vehicles for the vectorised V2 timing")
     ap.add_argument("--n-scalar", type=int, default=300, help="vehicles for the scalar loop")
+    ap.add_argument("--repeat", type=int, default=3, help="runs of each timing; the best is reported")
+    ap.add_argument("--workers", type=int, default=2, help="processes for the parallel V2 timing")
     ap.add_argument("--big", action="store_true", help="also time V2 on 10^6 vehicles (minutes)")
     args = ap.parse_args()
 
     cols = vehicles(args.n_vec, seed=1)
-    v2_arrays(vehicles(64, seed=9))                        # warm-up (imports)
-    t0, c0 = time.perf_counter(), time.process_time()
-    sol = v2_arrays(cols)
-    t_vec, c_vec = time.perf_counter() - t0, time.process_time() - c0
+    v2_arrays(vehicles(2000, seed=9))                      # warm-up of the vectorised path (imports, caches)
+    sol, t_vec, c_vec = timed(lambda: v2_arrays(cols), args.repeat)
     n_s = min(args.n_scalar, args.n_vec)
-    t0, c0 = time.perf_counter(), time.process_time()
-    ref = np.array([critical_velocity_180(*(float(c[i]) for c in cols[:3]), roll_inertia=float(cols[3][i]),
-                                          mass=float(cols[4][i]), g=G, trip_height=float(cols[5][i]))
-                    for i in range(n_s)])
-    t_sc, c_sc = time.perf_counter() - t0, time.process_time() - c0
+
+    def scalar_loop():
+        return np.array([critical_velocity_180(*(float(c[i]) for c in cols[:3]), roll_inertia=float(cols[3][i]),
+                                               mass=float(cols[4][i]), g=G, trip_height=float(cols[5][i]))
+                         for i in range(n_s)])
+    ref, t_sc, c_sc = timed(scalar_loop, args.repeat)
     fin = np.isfinite(ref)
     rel = np.abs(sol.value[:n_s][fin] - ref[fin]) / ref[fin]
     r_vec, r_sc = args.n_vec / t_vec, n_s / t_sc
-    print(f"V2, {args.n_vec} random vehicles (vectorised): {t_vec:7.2f} s -> {r_vec:10.0f} vehicles/s "
-          f"(scalar fallbacks: {sol.n_fallback})")
-    print(f"V2, first {n_s} of them (scalar loop):        {t_sc:7.2f} s -> {r_sc:10.0f} vehicles/s")
+    print(f"V2, {args.n_vec} random vehicles (vectorised, one process): {t_vec:7.3f} s -> {r_vec:10.0f} "
+          f"vehicles/s (scalar fallbacks: {sol.n_fallback}; best of {args.repeat})")
+    print(f"V2, first {n_s} of them (scalar loop):        {t_sc:7.3f} s -> {r_sc:10.0f} vehicles/s")
     print(f"  ratio vectorised / scalar: {r_vec / r_sc:.1f}x; max relative difference {rel.max():.2e} "
           f"({fin.sum()} finite V2), inf where the scalar has inf: "
           f"{np.array_equal(np.isinf(ref), np.isinf(sol.value[:n_s]))}")
     # CPU time of this process: steadier than the wall clock on a shared machine
     print(f"  in CPU time: {args.n_vec / c_vec:.0f} against {n_s / c_sc:.0f} vehicles/s, ratio "
           f"{(args.n_vec / c_vec) / (n_s / c_sc):.1f}x")
+    if args.workers > 1:
+        par, t_par, _ = timed(lambda: v2_arrays(cols, workers=args.workers), args.repeat)
+        same = np.array_equal(par.value, sol.value, equal_nan=True)
+        print(f"V2, the same {args.n_vec} vehicles in {args.workers} processes (workers={args.workers}, wall clock, "
+              f"pool start included): {t_par:7.3f} s -> {args.n_vec / t_par:10.0f} vehicles/s, "
+              f"{(args.n_vec / t_par) / r_sc:.1f}x the scalar loop; same values: {same}")
     routes, counts = np.unique(sol.route, return_counts=True)
     print("  routes: " + ", ".join(f"{r or 'none'}: {c}" for r, c in zip(routes, counts)))
 
