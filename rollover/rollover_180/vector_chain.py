@@ -380,7 +380,7 @@ def _pivot_a_then(b, roll, omega, first, route, want_dip):
     side = ~lifts & settled          # the side lands: impact at B (face 1)
     if side.any():
         i = np.flatnonzero(side)
-        bi = b.take(i)
+        bi = b.take(i) if i.size < n else b
         theta_e = np.where(past[i], theta[i], theta_hi[i])
         w_end = np.where(past[i], omega[i], _pivot_roll_rate(theta_e, energy[i], lam[i]))
         roll_e = np.where(past[i], roll[i], HALF_PI)
@@ -388,7 +388,7 @@ def _pivot_a_then(b, roll, omega, first, route, want_dip):
         margin[i] = _impact_margin(bi, CORNER_B, np.sin(roll_e), np.cos(roll_e), v_y, v_z, w_end)
     if lifts.any():
         i = np.flatnonzero(lifts)
-        bi = b.take(i)
+        bi = b.take(i) if i.size < n else b
         th, om = theta_l[i], omega_l[i]
         roll0 = roll[i] + (th - theta[i])          # exactly the start roll at an immediate lift-off
         if first:
@@ -411,7 +411,8 @@ def _pivot_a_then(b, roll, omega, first, route, want_dip):
         m_i = np.where(on_d, 1.0, np.nan)
         if on_b.any():
             j = np.flatnonzero(on_b)
-            m_i[j] = _impact_margin(bi.take(j), CORNER_B, sr[j], cr[j], v_y[j], vz_land[j], om[j])
+            m_i[j] = _impact_margin(bi.take(j) if j.size < i.size else bi, CORNER_B, sr[j], cr[j], v_y[j],
+                                    vz_land[j], om[j])
         w_i = om.copy()
         if on_a.any():
             j = np.flatnonzero(on_a)

@@ -219,7 +219,7 @@ def _lift_off_bands(b, cvs, v_lift, v_trip, eps, growth, n_mid, limit_factor):
             act = act[~over]
             if not act.size:
                 break
-        m = margin_at(b.take(act), v[act])
+        m = margin_at(b.take(act) if act.size < n else b, v[act])
         fallback[act[~m.settled]] = True
         up = m.settled & (m.margin >= 0.0)
         ids = act[up]
@@ -246,7 +246,7 @@ def _lift_off_bands(b, cvs, v_lift, v_trip, eps, growth, n_mid, limit_factor):
         bn = b.take(need)
 
         def margin(idx, x):
-            m = margin_at(bn.take(idx), x)
+            m = margin_at(bn.take(idx) if idx.size < need.size else bn, x)
             return m.margin, m.settled
         r, ok = chandrupatla(margin, lo[need], f_lo[need], hi[need], f_hi[need], xtol=1e-13, rtol=1e-13)
         root[need] = r
