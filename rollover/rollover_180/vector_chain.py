@@ -243,13 +243,15 @@ def illinois(func, lo, f_lo, hi, f_hi, *, xtol, rtol, max_iter=_MAX_ROOT_ITER):
     return root, conv_out
 
 
-def chandrupatla(func, lo, f_lo, hi, f_hi, *, xtol, rtol, max_iter=_MAX_ROOT_ITER):
+def chandrupatla(func, lo, f_lo, hi, f_hi, *, xtol, rtol, max_iter=_MAX_ROOT_ITER, tail=(0, 0)):
     """Vectorised Chandrupatla root finder: inverse quadratic interpolation where the last three points
     make it safe, bisection otherwise [3]_ (fewer evaluations than :func:`illinois` on smooth functions).
 
     Same interface as :func:`illinois`: ``func(idx, x)`` → (f, ok) on the active elements ``idx``;
     f_lo < 0 ≤ f_hi (NaN counts as < 0). Stops per element when the bracket is narrower than about
-    xtol + rtol |x| or f = 0. Returns (root, converged).
+    xtol + rtol |x| or f = 0. ``tail`` = (k, m): after k steps, once at most m elements are left, stop
+    and return them unconverged (a root at a jump of the function needs ~45 bisections, and array calls
+    on a handful of elements cost as much as on thousands). Returns (root, converged).
 
     References
     ----------
@@ -263,7 +265,9 @@ def chandrupatla(func, lo, f_lo, hi, f_hi, *, xtol, rtol, max_iter=_MAX_ROOT_ITE
     x3, f3 = x2.copy(), f2.copy()
     t = np.full(n, 0.5)
     act = np.arange(n)
-    for _ in range(max_iter):
+    for it in range(max_iter):
+        if it >= tail[0] and act.size <= tail[1]:
+            break
         xt = x1 + t * (x2 - x1)
         ft, ok = func(act, xt)
         conv_out[act[~ok]] = False

@@ -41,7 +41,7 @@ from .constants import (
     V2_STATUS_REASONS,
 )
 from .equations import _side_landing_angular_momentum_factor
-from .vector_chain import R_SIDE, BodyArrays, chandrupatla, illinois, margin_at
+from .vector_chain import _TAIL, R_SIDE, BodyArrays, chandrupatla, illinois, margin_at
 
 __all__ = ["V2ArraySolution", "CHUNK", "PARALLEL_MIN", "SCALAR_BELOW", "check_workers", "chandrupatla", "ROUTES", "REASON_TEXTS", "V2_INVALID", "solve_v2_arrays",
            "margin_at", "illinois"]
@@ -248,7 +248,10 @@ def _lift_off_bands(b, cvs, v_lift, v_trip, eps, growth, n_mid, limit_factor):
         def margin(idx, x):
             m = margin_at(bn.take(idx) if idx.size < need.size else bn, x)
             return m.margin, m.settled
-        r, ok = chandrupatla(margin, lo[need], f_lo[need], hi[need], f_hi[need], xtol=1e-13, rtol=1e-13)
+        # the few brackets still open after 12 steps hold a jump of the margin: the scalar path's brentq
+        # settles them one by one faster than array rounds on a handful of elements
+        r, ok = chandrupatla(margin, lo[need], f_lo[need], hi[need], f_hi[need], xtol=1e-13, rtol=1e-13,
+                             tail=(12, _TAIL))
         root[need] = r
         fallback[need[~ok]] = True
     done = np.flatnonzero(bracketed & ~fallback)
