@@ -4,7 +4,7 @@ The pieces of :mod:`.vectorised`: :class:`BodyArrays` (the cross-section of many
 :func:`margin_at` (trip → pivot about A → side landing | lift-off → flight → landing, with masked array
 operations and the same public functions as the scalar :mod:`.chain`), the flight's first contact by
 the scalar path's safe-step search run on all elements, the re-emergence of the released corner and its
-dip, and a vectorised Illinois root finder (:func:`illinois`).
+dip, and vectorised Illinois and Chandrupatla root finders (:func:`illinois`, :func:`chandrupatla`).
 
 References
 ----------
@@ -12,6 +12,8 @@ References
    Rollover. Symmetry 2024, 16, 543, §3.2, eqs (32)–(46).
 .. [2] Dowell, M.; Jarratt, P. A modified regula falsi method for computing the root of an equation.
    BIT 1971, 11, 168–174 (the Illinois method).
+.. [3] Chandrupatla, T. R. A new hybrid quadratic/bisection algorithm for finding the zero of a
+   nonlinear function without using derivatives. Adv. Eng. Softw. 1997, 28, 145–149.
 """
 from __future__ import annotations
 
@@ -255,8 +257,7 @@ def chandrupatla(func, lo, f_lo, hi, f_hi, *, xtol, rtol, max_iter=_MAX_ROOT_ITE
 
     References
     ----------
-    .. [3] Chandrupatla, T. R. A new hybrid quadratic/bisection algorithm for finding the zero of a
-       nonlinear function without using derivatives. Adv. Eng. Softw. 1997, 28, 145–149.
+    .. [3] Chandrupatla (1997), see the module's references.
     """
     n = lo.size
     root, conv_out = hi.copy(), np.ones(n, dtype=bool)

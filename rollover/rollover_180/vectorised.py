@@ -11,7 +11,9 @@ vehicle of a chunk simultaneously, calling the same public per-equation function
    at once (:func:`.flight.corner_height_rate`, :func:`.flight.safe_step`) until the first corner lands,
    the plastic impact (:func:`.body.corner_impact`) and :func:`rollover_margin`;
 3. the bracket on the scalar path's sample speeds (``v2._sample_speeds``: the lift-off band, then ×1.04)
-   and a vectorised Illinois (safeguarded regula falsi) on the margin with a per-element convergence check.
+   and a vectorised Chandrupatla root (inverse quadratic interpolation or bisection) on the margin with a
+   per-element convergence check; the flights whose first contact is provably the roof corner B search
+   that one corner (:mod:`.certified_landing`); ``workers`` processes share the chunks.
 
 The chain itself is :mod:`.vector_chain`; this module checks and broadcasts the inputs, runs the
 chunks, the bracket and the root, and assembles :class:`V2ArraySolution`. An element whose motion
@@ -23,8 +25,8 @@ References
 ----------
 .. [1] Wu, X.; Wang, Z.; Chen, S. Critical Impact Force and Rollover Velocity of Coach Tripped
    Rollover. Symmetry 2024, 16, 543, §3.2, eqs (32)–(46).
-.. [2] Dowell, M.; Jarratt, P. A modified regula falsi method for computing the root of an equation.
-   BIT 1971, 11, 168–174 (the Illinois method).
+.. [2] Chandrupatla, T. R. A new hybrid quadratic/bisection algorithm for finding the zero of a
+   nonlinear function without using derivatives. Adv. Eng. Softw. 1997, 28, 145–149.
 """
 from __future__ import annotations
 
