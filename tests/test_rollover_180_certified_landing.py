@@ -157,3 +157,23 @@ def test_no_certificate_for_a_release_at_or_past_the_side():
     assert not ok.any() and np.isnan(t).all()
     t, ok = tf.certified_b_landing(b, z, v_z, roll0, -omega)
     assert not ok.any()
+
+
+def test_short_of_the_roof_is_certainly_a_negative_margin():
+    """Speeds above the lift-off-at-trip speed that the energy certificate skips: the margin computed in
+    full is negative at every one of them (and the certificate is not vacuous)."""
+    from rollover.rollover_180.v2 import _lift_off_landmarks
+    b, *_ = _trip_flights(20000, seed=4)
+    _, v_trip = (np.asarray(x) for x in _lift_off_landmarks(b.track, b.cg_height, roll_inertia=b.roll_inertia,
+                                                            mass=b.mass, g=b.g, trip_height=b.trip_height))
+    v = v_trip * (1.0 + 1e-9) * np.random.default_rng(4).uniform(1.0, 2.0, v_trip.size)
+    short = vc.trip_short_of_the_roof(b, v)
+    full = vc.margin_at(b, v)
+    assert short.sum() > 1000
+    assert np.all(full.settled[short]) and np.all(full.margin[short] < 0.0)
+    # and it is the energy that decides: just above the barrier the margin can be ≥ 0
+    radius = b.corner_radius[CORNER_A]
+    omega = trip_roll_rate(v, pivot_height=b.pivot_height, radius=radius, roll_inertia=b.roll_inertia, mass=b.mass)
+    energy = 0.5 * (b.roll_inertia + b.mass * radius**2) * omega**2
+    barrier = b.mass * b.g * (b.corner_radius[CORNER_B] - b.pivot_height)
+    assert np.any((energy < 1.5 * barrier) & (full.margin >= 0.0))

@@ -64,7 +64,8 @@ import numpy as np
 from .constants import CORNER_B, CORNER_C, HALF_PI
 from .flight import corner_height_rate, local_safe_step, safe_step
 
-__all__ = ["certified_b_landing", "trip_release_certificate", "first_contact_on_b", "released_corner_level_bound"]
+__all__ = ["certified_b_landing", "flight_cases", "short_of_the_roof", "trip_release_certificate", "first_contact_on_b",
+           "released_corner_level_bound"]
 
 #: a(π/2) and b(π/2) of the certificate (see the module docstring)
 _A_MAX, _B_MIN = 2.0 - HALF_PI, HALF_PI
@@ -175,22 +176,19 @@ def first_contact_on_b(u, w, radius, cg_z, v_z, roll0, omega, g, start_roll, oth
     return t_out, found
 
 
-def certified_b_landing(b, cg_z, v_z, roll0, omega):
-    """Landing time [s] on B of the flights of :class:`.vector_chain.BodyArrays` ``b`` released from the
+def flight_cases(b, cg_z, v_z, roll0, omega):
+    """This module's cases for the flights of :class:`.vector_chain.BodyArrays` ``b`` released from the
     pivot about A (CG at ``cg_z`` [m] rising at ``v_z`` [m/s], roll ``roll0`` [rad], rate ``omega``
-    [rad/s]) where one of this module's cases holds and B lands by roll π.
-
-    Returns (t, ok); where ``ok`` is False the general search must decide (t is NaN there).
+    [rad/s]): boolean arrays (above, below, sunk), disjoint; an element in none is left to the general
+    search.
     """
-    n = cg_z.size
-    t_out, ok = np.full(n, np.nan), np.zeros(n, dtype=bool)
     forward = (roll0 >= 0.0) & (roll0 < HALF_PI) & (omega > 0.0)
     with np.errstate(divide="ignore", invalid="ignore"):
         quarter = (HALF_PI - roll0) / omega
         level = 0.5 * b.g / (omega * omega)
     z_cg = cg_z + (v_z - 0.5 * b.g * quarter) * quarter
-    u, w = b.corner_u[CORNER_B], b.corner_w[CORNER_B]
-    z_quarter = corner_height_rate(u, w, 1.0, 0.0, z_cg, 0.0, omega)[0]        # z_B = z_A at roll π/2
+    u = b.corner_u[CORNER_B]
+    z_quarter = corner_height_rate(u, b.corner_w[CORNER_B], 1.0, 0.0, z_cg, 0.0, omega)[0]   # z_B = z_A at 90°
     scale = b.pivot_height + b.roof_above_cg + b.track
     # case 3: A rises at its release (z_A''(0) > 0) and is still above the ground at roll 90°
     above = forward & (level < 0.5 * cg_z * (1.0 - _CERT_MARGIN)) & (z_quarter > _CERT_MARGIN * scale)
@@ -202,6 +200,19 @@ def certified_b_landing(b, cg_z, v_z, roll0, omega):
     # case 7: released past the top (cos θ0 < 0, V_z < 0) with A dipping: z_A/ψ² decreases from
     # R1 sin θ0 / 2 ≤ q, so A stays under the ground up to roll 90°; B and C are searched from the release
     sunk = forward & ~above & ~below & (v_z < 0.0) & (level > 0.5 * cg_z * (1.0 + _CERT_MARGIN))
+    return above, below, sunk
+
+
+def certified_b_landing(b, cg_z, v_z, roll0, omega):
+    """Landing time [s] on B of the flights of :class:`.vector_chain.BodyArrays` ``b`` released from the
+    pivot about A (as :func:`flight_cases`) where one of this module's cases holds and B lands by roll π.
+
+    Returns (t, ok); where ``ok`` is False the general search must decide (t is NaN there).
+    """
+    n = cg_z.size
+    t_out, ok = np.full(n, np.nan), np.zeros(n, dtype=bool)
+    above, below, sunk = flight_cases(b, cg_z, v_z, roll0, omega)
+    u, w = b.corner_u[CORNER_B], b.corner_w[CORNER_B]
     for case in (above | below, sunk):
         i = np.flatnonzero(case)
         if i.size == 0:
@@ -214,3 +225,35 @@ def certified_b_landing(b, cg_z, v_z, roll0, omega):
                                       omega[i], b.g[i], start, other=c)
         t_out[i], ok[i] = t, found
     return t_out, ok
+
+
+def short_of_the_roof(b, cg_z, v_z, omega, trip_energy):
+    """Flights released at the trip (roll 0) whose margin of criterion (46) is certainly negative, without
+    searching the landing (arrays of bool): B lands first (cases "above" or "below") before the CG has
+    passed B's vertical, and the energy after the trip is short of lifting the CG over B.
+
+    B lands before roll φ_top = π/2 + atan(2W/T) (where the CG passes B's vertical, θ_p = 90°) in case
+    "below" (by 90°) and in case "above" when z_B(φ_top) ≤ 0. Then θ_p < 90°, and criterion (46)
+    needs ½ (I_xx + m R2²) ω_p2² ≥ m g R2 (1 − sin θ_p). The plastic impact about B keeps no more
+    kinetic energy than the body had, ½ I_D ω2² + m g (H_p − R2 sin θ_p) (energy from the trip, eq 32,
+    with the CG at R2 sin θ_p when B touches), so it needs ½ I_D ω2² ≥ m g (R2 − H_p): where
+    ``trip_energy`` = ½ I_D ω2² [J] falls short of that, the margin is negative.
+
+    Parameters
+    ----------
+    b : BodyArrays
+    cg_z, v_z, omega : ndarray
+        The release at the trip: CG height H_p [m], its rate [m/s], ω2 [rad/s].
+    trip_energy : ndarray
+        ½ (I_xx + m R1²) ω2² [J].
+    """
+    roll0 = np.zeros(cg_z.size)
+    above, below, _ = flight_cases(b, cg_z, v_z, roll0, omega)
+    u, w = b.corner_u[CORNER_B], b.corner_w[CORNER_B]
+    top = HALF_PI + np.arctan2(w, u)                        # roll at which the CG passes over B
+    t_top = top / omega
+    z_cg = cg_z + (v_z - 0.5 * b.g * t_top) * t_top
+    z_top = corner_height_rate(u, w, np.sin(top), np.cos(top), z_cg, 0.0, omega)[0]
+    before_top = below | (above & (z_top <= 0.0))
+    barrier = b.mass * b.g * (b.corner_radius[CORNER_B] - b.pivot_height)
+    return before_top & (trip_energy < barrier * (1.0 - _CERT_MARGIN))

@@ -28,13 +28,13 @@ from .equations import (
     _normal_force_quadratic, _pivot_cg_velocity, _pivot_energy_constant, _pivot_roll_rate, _rollover_margin,
     _trip_roll_rate,
 )
-from .certified_landing import certified_b_landing, released_corner_level_bound
+from .certified_landing import certified_b_landing, released_corner_level_bound, short_of_the_roof
 from .flight import (
     _safe_step_search, corner_height_rate, emerge_bracket, released_corner_height, released_corner_terms, rising_step,
     local_safe_step, safe_step,
 )
 
-__all__ = ["BodyArrays", "margin_at", "illinois", "chandrupatla", "R_NONE", "R_SIDE", "R_PIVOT", "R_TRIP"]
+__all__ = ["BodyArrays", "margin_at", "trip_short_of_the_roof", "illinois", "chandrupatla", "R_NONE", "R_SIDE", "R_PIVOT", "R_TRIP"]
 
 #: Route codes (index into :data:`.vectorised.ROUTES`).
 R_NONE, R_SIDE, R_PIVOT, R_TRIP = 0, 1, 2, 3
@@ -333,6 +333,22 @@ def margin_at(b, v, want_dip=False):
         act = act[again]
     settled[act] = False
     return _Margin(margin, settled, route, dip, a_below)
+
+
+def trip_short_of_the_roof(b, v):
+    """Lateral speeds ``v`` [m/s] at or above the lift-off-at-trip speed whose margin of criterion (46) is
+    certainly negative (:func:`.certified_landing.short_of_the_roof`), from the trip alone: the release
+    of the immediate lift-off (eq 32, eqs 37/40 at roll 0, as :func:`margin_at` computes it).
+
+    Only the sign is certain; the bracket of the V2 search needs nothing more below the root.
+    """
+    kw = dict(roll_inertia=b.roll_inertia, mass=b.mass)
+    radius = b.corner_radius[CORNER_A]
+    theta = b.corner_angle_offset[CORNER_A]
+    omega = _trip_roll_rate(v, pivot_height=b.pivot_height, radius=radius, **kw)                   # eq (32)
+    v_y, v_z = _pivot_cg_velocity(omega, theta, radius)
+    energy = 0.5 * (b.roll_inertia + b.mass * radius * radius) * omega * omega
+    return short_of_the_roof(b, radius * np.sin(theta), v_z, omega, energy)
 
 
 def _pivot_a_then(b, roll, omega, first, route, want_dip):

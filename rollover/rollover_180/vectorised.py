@@ -43,7 +43,7 @@ from .constants import (
     V2_STATUS_REASONS,
 )
 from .equations import _side_landing_angular_momentum_factor
-from .vector_chain import _TAIL, R_SIDE, BodyArrays, chandrupatla, illinois, margin_at
+from .vector_chain import _TAIL, R_SIDE, BodyArrays, chandrupatla, illinois, margin_at, trip_short_of_the_roof
 
 __all__ = ["V2ArraySolution", "CHUNK", "PARALLEL_MIN", "SCALAR_BELOW", "check_workers", "chandrupatla", "ROUTES", "REASON_TEXTS", "V2_INVALID", "solve_v2_arrays",
            "margin_at", "illinois"]
@@ -212,6 +212,7 @@ def _lift_off_bands(b, cvs, v_lift, v_trip, eps, growth, n_mid, limit_factor):
     lo, f_lo, hi, f_hi = (np.full(n, np.nan) for _ in range(4))
     bracketed = np.zeros(n, dtype=bool)
     first = np.zeros(n, dtype=bool)         # the first sample already has margin ≥ 0: V2 is that sample
+    prev_short, lo_short = np.zeros(n, dtype=bool), np.zeros(n, dtype=bool)   # margin known only as < 0
     act = np.arange(n)
     while act.size:
         over = v[act] > v_limit[act]
@@ -221,18 +222,29 @@ def _lift_off_bands(b, cvs, v_lift, v_trip, eps, growth, n_mid, limit_factor):
             act = act[~over]
             if not act.size:
                 break
-        m = margin_at(b.take(act) if act.size < n else b, v[act])
-        fallback[act[~m.settled]] = True
-        up = m.settled & (m.margin >= 0.0)
+        # at the lift-off-at-trip speeds a margin that is certainly negative needs no flight
+        # (vector_chain.trip_short_of_the_roof); its value is computed later where a root's bracket starts there
+        short = np.zeros(act.size, dtype=bool)
+        at_trip = np.flatnonzero(j[act] >= n_mid)
+        if at_trip.size:
+            short[at_trip] = trip_short_of_the_roof(b.take(act[at_trip]), v[act[at_trip]])
+        margin, settled = np.full(act.size, -np.inf), np.ones(act.size, dtype=bool)
+        live = np.flatnonzero(~short)
+        if live.size:
+            m = margin_at(b.take(act[live]) if live.size < n else b, v[act[live]])
+            margin[live], settled[live] = m.margin, m.settled
+        fallback[act[~settled]] = True
+        up = settled & (margin >= 0.0)
         ids = act[up]
         is_first = np.isnan(prev[ids])
         first[ids[is_first]] = True
-        hi[ids], f_hi[ids] = v[ids], m.margin[up]
+        hi[ids], f_hi[ids] = v[ids], margin[up]
         lo[ids], f_lo[ids] = prev[ids], f_prev[ids]
+        lo_short[ids] = prev_short[ids]
         bracketed[ids] = True
-        go = m.settled & ~up
+        go = settled & ~up
         act = act[go]
-        prev[act], f_prev[act] = v[act], m.margin[go]
+        prev[act], f_prev[act], prev_short[act] = v[act], margin[go], short[go]
         # a NaN margin below the root counts as < 0 (as `margin(v) >= 0.0` in the scalar search); Illinois
         # needs a number there: leave such brackets to the scalar path
         fallback[act[np.isnan(f_prev[act])]] = True
@@ -243,6 +255,11 @@ def _lift_off_bands(b, cvs, v_lift, v_trip, eps, growth, n_mid, limit_factor):
                           np.where(jj == n_mid - 1, stop[act],
                                    np.where(jj == n_mid, v_trip[act] * (1.0 + eps), v[act] * growth)))
     root = np.where(first, hi, np.nan)
+    fix = np.flatnonzero(bracketed & ~first & ~fallback & lo_short)
+    if fix.size:        # the root's bracket starts at a skipped sample: its margin, for the interpolation
+        m = margin_at(b.take(fix), lo[fix])
+        f_lo[fix] = m.margin
+        fallback[fix[~(m.settled & (m.margin < 0.0))]] = True       # (never seen: the certificate holds)
     need = np.flatnonzero(bracketed & ~first & ~fallback)
     if need.size:
         bn = b.take(need)
