@@ -4,7 +4,7 @@ The pieces of :mod:`.vectorised`: :class:`BodyArrays` (the cross-section of many
 :func:`margin_at` (trip → pivot about A → side landing | lift-off → flight → landing, with masked array
 operations and the same public functions as the scalar :mod:`.chain`), the flight's first contact by
 the scalar path's safe-step search run on all elements, the re-emergence of the released corner and its
-dip, and a vectorised Illinois root finder (:func:`illinois`).
+dip, and vectorised Illinois and Chandrupatla root finders (:func:`illinois`, :func:`chandrupatla`).
 
 References
 ----------
@@ -12,6 +12,8 @@ References
    Rollover. Symmetry 2024, 16, 543, §3.2, eqs (32)–(46).
 .. [2] Dowell, M.; Jarratt, P. A modified regula falsi method for computing the root of an equation.
    BIT 1971, 11, 168–174 (the Illinois method).
+.. [3] Chandrupatla, T. R. A new hybrid quadratic/bisection algorithm for finding the zero of a
+   nonlinear function without using derivatives. Adv. Eng. Softw. 1997, 28, 145–149.
 """
 from __future__ import annotations
 
@@ -26,12 +28,13 @@ from .equations import (
     _normal_force_quadratic, _pivot_cg_velocity, _pivot_energy_constant, _pivot_roll_rate, _rollover_margin,
     _trip_roll_rate,
 )
+from .certified_landing import certified_b_landing, released_corner_level_bound, short_of_the_roof
 from .flight import (
     _safe_step_search, corner_height_rate, emerge_bracket, released_corner_height, released_corner_terms, rising_step,
     local_safe_step, safe_step,
 )
 
-__all__ = ["BodyArrays", "margin_at", "illinois", "R_NONE", "R_SIDE", "R_PIVOT", "R_TRIP"]
+__all__ = ["BodyArrays", "margin_at", "trip_short_of_the_roof", "illinois", "chandrupatla", "R_NONE", "R_SIDE", "R_PIVOT", "R_TRIP"]
 
 #: Route codes (index into :data:`.vectorised.ROUTES`).
 R_NONE, R_SIDE, R_PIVOT, R_TRIP = 0, 1, 2, 3
@@ -53,6 +56,8 @@ class BodyArrays:
         self.corner_w = (-self.pivot_height, self.roof_above_cg, self.roof_above_cg, -self.pivot_height)
         self.corner_radius = tuple(np.hypot(u, w) for u, w in zip(self.corner_u, self.corner_w))
         self.corner_angle_offset = tuple(np.arctan2(-w, u) for u, w in zip(self.corner_u, self.corner_w))
+        #: :func:`.certified_landing.released_corner_level_bound` [m] (the certified trip flights)
+        self.released_level_bound = released_corner_level_bound(track, self.pivot_height)
 
     def take(self, idx):
         """The vehicles ``idx``: the derived arrays are sliced, not computed again (same values)."""
@@ -66,6 +71,7 @@ class BodyArrays:
         out.corner_u, out.corner_w = (half, half, neg_half, neg_half), (down, up, up, down)
         out.corner_radius = (r_low, r_high, r_high, r_low)
         out.corner_angle_offset = tuple(a[idx] for a in self.corner_angle_offset)
+        out.released_level_bound = self.released_level_bound[idx]
         return out
 
     def scalar_body(self, i):
@@ -239,6 +245,61 @@ def illinois(func, lo, f_lo, hi, f_hi, *, xtol, rtol, max_iter=_MAX_ROOT_ITER):
     return root, conv_out
 
 
+def chandrupatla(func, lo, f_lo, hi, f_hi, *, xtol, rtol, max_iter=_MAX_ROOT_ITER, tail=(0, 0)):
+    """Vectorised Chandrupatla root finder: inverse quadratic interpolation where the last three points
+    make it safe, bisection otherwise [3]_ (fewer evaluations than :func:`illinois` on smooth functions).
+
+    Same interface as :func:`illinois`: ``func(idx, x)`` → (f, ok) on the active elements ``idx``;
+    f_lo < 0 ≤ f_hi (NaN counts as < 0). Stops per element when the bracket is narrower than about
+    xtol + rtol |x| or f = 0. ``tail`` = (k, m): after k steps, once at most m elements are left, stop
+    and return them unconverged (a root at a jump of the function needs ~45 bisections, and array calls
+    on a handful of elements cost as much as on thousands). Returns (root, converged).
+
+    References
+    ----------
+    .. [3] Chandrupatla (1997), see the module's references.
+    """
+    n = lo.size
+    root, conv_out = hi.copy(), np.ones(n, dtype=bool)
+    # x1 the newest point, x2 the other end of the bracket, x3 the point before
+    x1, f1, x2, f2 = hi.copy(), f_hi.copy(), lo.copy(), f_lo.copy()
+    x3, f3 = x2.copy(), f2.copy()
+    t = np.full(n, 0.5)
+    act = np.arange(n)
+    for it in range(max_iter):
+        if it >= tail[0] and act.size <= tail[1]:
+            break
+        xt = x1 + t * (x2 - x1)
+        ft, ok = func(act, xt)
+        conv_out[act[~ok]] = False
+        ft = np.where(np.isnan(ft), -1.0, ft)          # NaN counts as < 0, as in the scalar searches
+        same = (ft >= 0.0) == (f1 >= 0.0)
+        x3, f3 = np.where(same, x1, x2), np.where(same, f1, f2)
+        x2, f2 = np.where(same, x2, x1), np.where(same, f2, f1)
+        x1, f1 = xt, ft
+        better = np.abs(f1) < np.abs(f2)
+        xm = np.where(better, x1, x2)
+        tol = 0.5 * (xtol + rtol * np.abs(xm))
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            tl = tol / np.abs(x2 - x1)
+            xi, phi = (x1 - x2) / (x3 - x2), (f1 - f2) / (f3 - f2)
+            iqi = (phi * phi < xi) & ((1.0 - phi) ** 2 < 1.0 - xi)
+            t_iqi = (f1 / (f2 - f1) * f3 / (f2 - f3)
+                     + (x3 - x1) / (x2 - x1) * f1 / (f3 - f1) * f2 / (f3 - f2))
+        done = (tl > 0.5) | (f1 == 0.0) | ~ok
+        if done.any():
+            root[act[done]] = np.where(f1[done] == 0.0, x1[done], xm[done])
+            keep = ~done
+            act, x1, f1, x2, f2, x3, f3, tl, iqi, t_iqi = (
+                a[keep] for a in (act, x1, f1, x2, f2, x3, f3, tl, iqi, t_iqi))
+        if act.size == 0:
+            break
+        t = np.clip(np.where(iqi & np.isfinite(t_iqi), t_iqi, 0.5), tl, 1.0 - tl)
+    conv_out[act] = False
+    root[act] = np.where(np.abs(f1) < np.abs(f2), x1, x2)
+    return root, conv_out
+
+
 def margin_at(b, v, want_dip=False):
     """Criterion (46) margin at the first roof-corner impact at lateral speeds ``v`` [m/s] (arrays).
 
@@ -272,6 +333,22 @@ def margin_at(b, v, want_dip=False):
         act = act[again]
     settled[act] = False
     return _Margin(margin, settled, route, dip, a_below)
+
+
+def trip_short_of_the_roof(b, v):
+    """Lateral speeds ``v`` [m/s] at or above the lift-off-at-trip speed whose margin of criterion (46) is
+    certainly negative (:func:`.certified_landing.short_of_the_roof`), from the trip alone: the release
+    of the immediate lift-off (eq 32, eqs 37/40 at roll 0, as :func:`margin_at` computes it).
+
+    Only the sign is certain; the bracket of the V2 search needs nothing more below the root.
+    """
+    kw = dict(roll_inertia=b.roll_inertia, mass=b.mass)
+    radius = b.corner_radius[CORNER_A]
+    theta = b.corner_angle_offset[CORNER_A]
+    omega = _trip_roll_rate(v, pivot_height=b.pivot_height, radius=radius, **kw)                   # eq (32)
+    v_y, v_z = _pivot_cg_velocity(omega, theta, radius)
+    energy = 0.5 * (b.roll_inertia + b.mass * radius * radius) * omega * omega
+    return short_of_the_roof(b, radius * np.sin(theta), v_z, omega, energy)
 
 
 def _pivot_a_then(b, roll, omega, first, route, want_dip):
@@ -324,7 +401,7 @@ def _pivot_a_then(b, roll, omega, first, route, want_dip):
     side = ~lifts & settled          # the side lands: impact at B (face 1)
     if side.any():
         i = np.flatnonzero(side)
-        bi = b.take(i)
+        bi = b.take(i) if i.size < n else b
         theta_e = np.where(past[i], theta[i], theta_hi[i])
         w_end = np.where(past[i], omega[i], _pivot_roll_rate(theta_e, energy[i], lam[i]))
         roll_e = np.where(past[i], roll[i], HALF_PI)
@@ -332,7 +409,7 @@ def _pivot_a_then(b, roll, omega, first, route, want_dip):
         margin[i] = _impact_margin(bi, CORNER_B, np.sin(roll_e), np.cos(roll_e), v_y, v_z, w_end)
     if lifts.any():
         i = np.flatnonzero(lifts)
-        bi = b.take(i)
+        bi = b.take(i) if i.size < n else b
         th, om = theta_l[i], omega_l[i]
         roll0 = roll[i] + (th - theta[i])          # exactly the start roll at an immediate lift-off
         if first:
@@ -342,8 +419,10 @@ def _pivot_a_then(b, roll, omega, first, route, want_dip):
         ra = radius_a[i]
         z_g = ra * np.sin(th)
         v_y, v_z = _pivot_cg_velocity(om, th, ra)
-        t_emerge, dips = _emerge_times(bi, z_g, v_z, roll0, om)
-        t, corner, conv = _flight_first_contact(bi, z_g, v_z, roll0, om, t_emerge)
+        t_emerge = dips = None
+        if want_dip:     # the motion at V2: its flags need the re-emergence of A everywhere
+            t_emerge, dips = _emerge_times(bi, z_g, v_z, roll0, om)
+        t, corner, conv = _flight_landing(bi, z_g, v_z, roll0, om, t_emerge)
         roll_l = roll0 + om * t
         sr, cr = np.sin(roll_l), np.cos(roll_l)
         vz_land = v_z - bi.g * t
@@ -353,7 +432,8 @@ def _pivot_a_then(b, roll, omega, first, route, want_dip):
         m_i = np.where(on_d, 1.0, np.nan)
         if on_b.any():
             j = np.flatnonzero(on_b)
-            m_i[j] = _impact_margin(bi.take(j), CORNER_B, sr[j], cr[j], v_y[j], vz_land[j], om[j])
+            m_i[j] = _impact_margin(bi.take(j) if j.size < i.size else bi, CORNER_B, sr[j], cr[j], v_y[j],
+                                    vz_land[j], om[j])
         w_i = om.copy()
         if on_a.any():
             j = np.flatnonzero(on_a)
@@ -370,6 +450,25 @@ def _pivot_a_then(b, roll, omega, first, route, want_dip):
             a_below[i] = np.where(on_b, _a_below_at_b_landing(bi, sr, cr), 0.0)
     return dict(margin=margin, settled=settled, route=route, again=again, roll=new_roll, omega=new_omega,
                 dip=dip, a_below=a_below)
+
+
+def _flight_landing(b, cg_z, v_z, roll0, omega, t_emerge=None):
+    """First contact (t, corner, converged) of the flights after a lift-off of the pivot about A: the
+    certified landing on B of :mod:`.certified_landing` where it applies, the general search elsewhere
+    (from the re-emergence times ``t_emerge`` of A [s] when they are known already)."""
+    n = cg_z.size
+    t, ok = certified_b_landing(b, cg_z, v_z, roll0, omega)
+    corner, conv = np.where(ok, CORNER_B, -1), ok.copy()
+    rest = np.flatnonzero(~ok)
+    if rest.size:
+        br = b.take(rest) if rest.size < n else b
+        if t_emerge is None:
+            t_emerge = np.full(n, np.nan)
+            t_emerge[rest] = _emerge_times(br, cg_z[rest], v_z[rest], roll0[rest], omega[rest])[0]
+        t_emerge = t_emerge[rest]
+        t[rest], corner[rest], conv[rest] = _flight_first_contact(br, cg_z[rest], v_z[rest], roll0[rest],
+                                                                  omega[rest], t_emerge)
+    return t, corner, conv
 
 
 def _impact_margin(b, corner, sin_roll, cos_roll, v_y, v_z, omega):

@@ -11,7 +11,9 @@ vehicle of a chunk simultaneously, calling the same public per-equation function
    at once (:func:`.flight.corner_height_rate`, :func:`.flight.safe_step`) until the first corner lands,
    the plastic impact (:func:`.body.corner_impact`) and :func:`rollover_margin`;
 3. the bracket on the scalar path's sample speeds (``v2._sample_speeds``: the lift-off band, then ×1.04)
-   and a vectorised Illinois (safeguarded regula falsi) on the margin with a per-element convergence check.
+   and a vectorised Chandrupatla root (inverse quadratic interpolation or bisection) on the margin with a
+   per-element convergence check; the flights whose first contact is provably the roof corner B search
+   that one corner (:mod:`.certified_landing`); ``workers`` processes share the chunks.
 
 The chain itself is :mod:`.vector_chain`; this module checks and broadcasts the inputs, runs the
 chunks, the bracket and the root, and assembles :class:`V2ArraySolution`. An element whose motion
@@ -23,16 +25,17 @@ References
 ----------
 .. [1] Wu, X.; Wang, Z.; Chen, S. Critical Impact Force and Rollover Velocity of Coach Tripped
    Rollover. Symmetry 2024, 16, 543, §3.2, eqs (32)–(46).
-.. [2] Dowell, M.; Jarratt, P. A modified regula falsi method for computing the root of an equation.
-   BIT 1971, 11, 168–174 (the Illinois method).
+.. [2] Chandrupatla, T. R. A new hybrid quadratic/bisection algorithm for finding the zero of a
+   nonlinear function without using derivatives. Adv. Eng. Softw. 1997, 28, 145–149.
 """
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 
 import numpy as np
 
-from .._validation import check_broadcast, check_real, check_rigid_body
+from .._validation import check_broadcast, check_integer, check_real, check_rigid_body
 from ..critical_speed import critical_sliding_velocity
 from .body import Body
 from .constants import (
@@ -40,13 +43,15 @@ from .constants import (
     V2_STATUS_REASONS,
 )
 from .equations import _side_landing_angular_momentum_factor
-from .vector_chain import R_SIDE, BodyArrays, illinois, margin_at
+from .vector_chain import _TAIL, R_SIDE, BodyArrays, chandrupatla, illinois, margin_at, trip_short_of_the_roof
 
-__all__ = ["V2ArraySolution", "CHUNK", "SCALAR_BELOW", "ROUTES", "REASON_TEXTS", "V2_INVALID", "solve_v2_arrays",
+__all__ = ["V2ArraySolution", "CHUNK", "PARALLEL_MIN", "SCALAR_BELOW", "check_workers", "chandrupatla", "ROUTES", "REASON_TEXTS", "V2_INVALID", "solve_v2_arrays",
            "margin_at", "illinois"]
 
 #: Elements per chunk (bounds the memory of a call).
 CHUNK = 65536
+#: With ``workers`` > 1, fewer finite vehicles than this stay in this process (a pool costs ~10–50 ms).
+PARALLEL_MIN = 4096
 #: Fewer (finite) vehicles than this in a chunk go one by one through the scalar path (same numbers): the
 #: array calls of a V2 search cost ~2 ms per round whatever their length, a scalar V2 ~1.5 ms.
 SCALAR_BELOW = 96
@@ -207,6 +212,7 @@ def _lift_off_bands(b, cvs, v_lift, v_trip, eps, growth, n_mid, limit_factor):
     lo, f_lo, hi, f_hi = (np.full(n, np.nan) for _ in range(4))
     bracketed = np.zeros(n, dtype=bool)
     first = np.zeros(n, dtype=bool)         # the first sample already has margin ≥ 0: V2 is that sample
+    prev_short, lo_short = np.zeros(n, dtype=bool), np.zeros(n, dtype=bool)   # margin known only as < 0
     act = np.arange(n)
     while act.size:
         over = v[act] > v_limit[act]
@@ -216,18 +222,29 @@ def _lift_off_bands(b, cvs, v_lift, v_trip, eps, growth, n_mid, limit_factor):
             act = act[~over]
             if not act.size:
                 break
-        m = margin_at(b.take(act), v[act])
-        fallback[act[~m.settled]] = True
-        up = m.settled & (m.margin >= 0.0)
+        # at the lift-off-at-trip speeds a margin that is certainly negative needs no flight
+        # (vector_chain.trip_short_of_the_roof); its value is computed later where a root's bracket starts there
+        short = np.zeros(act.size, dtype=bool)
+        at_trip = np.flatnonzero(j[act] >= n_mid)
+        if at_trip.size:
+            short[at_trip] = trip_short_of_the_roof(b.take(act[at_trip]), v[act[at_trip]])
+        margin, settled = np.full(act.size, -np.inf), np.ones(act.size, dtype=bool)
+        live = np.flatnonzero(~short)
+        if live.size:
+            m = margin_at(b.take(act[live]) if live.size < n else b, v[act[live]])
+            margin[live], settled[live] = m.margin, m.settled
+        fallback[act[~settled]] = True
+        up = settled & (margin >= 0.0)
         ids = act[up]
         is_first = np.isnan(prev[ids])
         first[ids[is_first]] = True
-        hi[ids], f_hi[ids] = v[ids], m.margin[up]
+        hi[ids], f_hi[ids] = v[ids], margin[up]
         lo[ids], f_lo[ids] = prev[ids], f_prev[ids]
+        lo_short[ids] = prev_short[ids]
         bracketed[ids] = True
-        go = m.settled & ~up
+        go = settled & ~up
         act = act[go]
-        prev[act], f_prev[act] = v[act], m.margin[go]
+        prev[act], f_prev[act], prev_short[act] = v[act], margin[go], short[go]
         # a NaN margin below the root counts as < 0 (as `margin(v) >= 0.0` in the scalar search); Illinois
         # needs a number there: leave such brackets to the scalar path
         fallback[act[np.isnan(f_prev[act])]] = True
@@ -238,14 +255,22 @@ def _lift_off_bands(b, cvs, v_lift, v_trip, eps, growth, n_mid, limit_factor):
                           np.where(jj == n_mid - 1, stop[act],
                                    np.where(jj == n_mid, v_trip[act] * (1.0 + eps), v[act] * growth)))
     root = np.where(first, hi, np.nan)
+    fix = np.flatnonzero(bracketed & ~first & ~fallback & lo_short)
+    if fix.size:        # the root's bracket starts at a skipped sample: its margin, for the interpolation
+        m = margin_at(b.take(fix), lo[fix])
+        f_lo[fix] = m.margin
+        fallback[fix[~(m.settled & (m.margin < 0.0))]] = True       # (never seen: the certificate holds)
     need = np.flatnonzero(bracketed & ~first & ~fallback)
     if need.size:
         bn = b.take(need)
 
         def margin(idx, x):
-            m = margin_at(bn.take(idx), x)
+            m = margin_at(bn.take(idx) if idx.size < need.size else bn, x)
             return m.margin, m.settled
-        r, ok = illinois(margin, lo[need], f_lo[need], hi[need], f_hi[need], xtol=1e-13, rtol=1e-13)
+        # the few brackets still open after 12 steps hold a jump of the margin: the scalar path's brentq
+        # settles them one by one faster than array rounds on a handful of elements
+        r, ok = chandrupatla(margin, lo[need], f_lo[need], hi[need], f_hi[need], xtol=1e-13, rtol=1e-13,
+                             tail=(12, _TAIL))
         root[need] = r
         fallback[need[~ok]] = True
     done = np.flatnonzero(bracketed & ~fallback)
@@ -261,11 +286,40 @@ def _lift_off_bands(b, cvs, v_lift, v_trip, eps, growth, n_mid, limit_factor):
                 v_limit=v_limit), fallback
 
 
+def check_workers(workers):
+    """``workers`` as a count of processes ≥ 1 (−1: one per CPU, as in scipy), ``ValueError``/``TypeError``
+    naming the parameter otherwise."""
+    if isinstance(workers, (int, np.integer)) and not isinstance(workers, (bool, np.bool_)) and workers == -1:
+        return max(1, os.cpu_count() or 1)
+    return check_integer("workers", workers, 1, 1024)
+
+
+def _chunk_tasks(good, n_workers):
+    """Index chunks of the finite elements: at most :data:`CHUNK`, and at least one per worker."""
+    size = CHUNK
+    if n_workers > 1 and good.size >= PARALLEL_MIN:
+        size = min(CHUNK, -(-good.size // n_workers))
+    return [good[c0:c0 + size] for c0 in range(0, good.size, size)]
+
+
+def _process_pool(n_workers):
+    """A pool of ``n_workers`` processes: forked (cheap, nothing to import again) from a single-threaded
+    process, spawned otherwise (forking a process with threads, e.g. a server, can deadlock)."""
+    import multiprocessing
+    import threading
+    from concurrent.futures import ProcessPoolExecutor
+    method = "fork" if ("fork" in multiprocessing.get_all_start_methods()
+                        and threading.active_count() == 1) else "spawn"
+    return ProcessPoolExecutor(max_workers=n_workers, mp_context=multiprocessing.get_context(method))
+
+
 def solve_v2_arrays(track, cg_height, body_height, *, roll_inertia, mass, g, trip_height,
-                    method="analytic", lift_off=True):
+                    method="analytic", lift_off=True, workers=1):
     """V2 of §3.2 for arrays of vehicles (broadcast), as :class:`V2ArraySolution`.
 
     The engine of :func:`critical_velocity_180` / :func:`critical_velocity_180_solution` for array input.
+    With ``workers`` > 1 and at least :data:`PARALLEL_MIN` vehicles the chunks run in that many processes
+    (the same function on each chunk, so the same numbers).
     """
     from .v2 import _NO_SIDE_ROLL, _V_LIMIT_FACTOR
     arrays, finite = _check_arrays((track, cg_height, body_height, roll_inertia, mass, g, trip_height))
@@ -281,11 +335,18 @@ def solve_v2_arrays(track, cg_height, body_height, *, roll_inertia, mass, g, tri
     fallback_idx = []
     n_scalar = 0
     good = np.flatnonzero(finite)
-    for c0 in range(0, good.size, CHUNK):
-        idx = good[c0:c0 + CHUNK]
-        p = [a[idx] for a in flat]
-        if method == "analytic" and idx.size >= SCALAR_BELOW:
-            res, fb = _solve_chunk(p, bool(lift_off))
+    n_workers = check_workers(workers)
+    tasks = _chunk_tasks(good, n_workers)
+    vectorised = [method == "analytic" and idx.size >= SCALAR_BELOW for idx in tasks]
+    jobs = [([a[idx] for a in flat], bool(lift_off)) for idx, vec in zip(tasks, vectorised) if vec]
+    if n_workers > 1 and len(jobs) > 1:
+        with _process_pool(min(n_workers, len(jobs))) as pool:
+            solved = iter(list(pool.map(_solve_chunk, *zip(*jobs))))
+    else:
+        solved = (_solve_chunk(*job) for job in jobs)
+    for idx, vec in zip(tasks, vectorised):
+        if vec:
+            res, fb = next(solved)
         else:     # the ODE cross-check has no vectorised form; a few vehicles are faster one by one
             res, fb = None, np.ones(idx.size, dtype=bool)
             n_scalar += idx.size
