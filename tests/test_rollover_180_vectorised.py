@@ -244,6 +244,21 @@ def test_chandrupatla_finds_roots_to_the_tolerance_in_fewer_steps():
     assert n_chandrupatla < calls[0]
 
 
+def test_k_section_finishes_jumps_in_few_calls():
+    """The finisher of the last few brackets: a jump and a smooth root, to the tolerance, in ≤ 10 calls
+    (bisection needs ~40 from a 4 % bracket)."""
+    from rollover.rollover_180.vector_chain import k_section
+    calls = [0]
+
+    def f(idx, x):
+        calls[0] += 1
+        out = np.where(idx == 0, np.where(x < 6.381815775027, -0.05, 0.02), x**3 - 2.0)
+        return out, np.ones(x.size, dtype=bool)
+    root, ok = k_section(f, np.array([6.2, 1.2]), np.array([6.45, 1.3]), xtol=1e-13, rtol=1e-13)
+    assert ok.all() and calls[0] <= 10
+    assert abs(root[0] - 6.381815775027) <= 2e-13 * 6.4 and root[1] == pytest.approx(2.0 ** (1 / 3), rel=3e-13)
+
+
 def test_workers_give_the_same_numbers(monkeypatch):
     """Chunks in two processes: the same values, statuses and reasons as in this process."""
     import rollover.rollover_180.vectorised as vmod

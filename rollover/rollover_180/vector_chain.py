@@ -34,7 +34,7 @@ from .flight import (
     local_safe_step, safe_step,
 )
 
-__all__ = ["BodyArrays", "margin_at", "trip_short_of_the_roof", "illinois", "chandrupatla", "R_NONE", "R_SIDE", "R_PIVOT", "R_TRIP"]
+__all__ = ["BodyArrays", "margin_at", "trip_short_of_the_roof", "illinois", "chandrupatla", "k_section", "R_NONE", "R_SIDE", "R_PIVOT", "R_TRIP"]
 
 #: Route codes (index into :data:`.vectorised.ROUTES`).
 R_NONE, R_SIDE, R_PIVOT, R_TRIP = 0, 1, 2, 3
@@ -251,9 +251,10 @@ def chandrupatla(func, lo, f_lo, hi, f_hi, *, xtol, rtol, max_iter=_MAX_ROOT_ITE
 
     Same interface as :func:`illinois`: ``func(idx, x)`` → (f, ok) on the active elements ``idx``;
     f_lo < 0 ≤ f_hi (NaN counts as < 0). Stops per element when the bracket is narrower than about
-    xtol + rtol |x| or f = 0. ``tail`` = (k, m): after k steps, once at most m elements are left, stop
-    and return them unconverged (a root at a jump of the function needs ~45 bisections, and array calls
-    on a handful of elements cost as much as on thousands). Returns (root, converged).
+    xtol + rtol |x| or f = 0. ``tail`` = (k, m): after k steps, once at most m elements are left, the
+    rest is finished by :func:`k_section` (a root at a jump of the function needs ~45 bisections, and an
+    array call on a handful of elements costs as much as on thousands: 32 points per element and call
+    take 8 calls instead of 40). Returns (root, converged).
 
     References
     ----------
@@ -267,8 +268,12 @@ def chandrupatla(func, lo, f_lo, hi, f_hi, *, xtol, rtol, max_iter=_MAX_ROOT_ITE
     t = np.full(n, 0.5)
     act = np.arange(n)
     for it in range(max_iter):
-        if it >= tail[0] and act.size <= tail[1]:
-            break
+        if it >= tail[0] and 0 < act.size <= tail[1]:
+            neg = f1 < 0.0
+            r, ok = k_section(lambda idx, x: func(act[idx], x), np.where(neg, x1, x2), np.where(neg, x2, x1),
+                              xtol=xtol, rtol=rtol)
+            root[act], conv_out[act] = r, conv_out[act] & ok
+            return root, conv_out
         xt = x1 + t * (x2 - x1)
         ft, ok = func(act, xt)
         conv_out[act[~ok]] = False
@@ -298,6 +303,37 @@ def chandrupatla(func, lo, f_lo, hi, f_hi, *, xtol, rtol, max_iter=_MAX_ROOT_ITE
     conv_out[act] = False
     root[act] = np.where(np.abs(f1) < np.abs(f2), x1, x2)
     return root, conv_out
+
+
+def k_section(func, lo, hi, *, xtol, rtol, points=32, max_rounds=20):
+    """Root of ``func`` in the brackets [lo, hi] (f(lo) < 0 ≤ f(hi), NaN counting as < 0) by evaluating
+    ``points`` equally spaced points per element in one call and keeping the first interval where the
+    sign changes: the bracket shrinks by ``points + 1`` per call (bisection: 2). For a few elements, whose
+    array calls cost their fixed overhead whatever their length.
+
+    ``func(idx, x)`` → (f, ok) with ``idx`` and ``x`` of the same length (one row per point). Returns
+    (root, converged): the root is the upper end of the final bracket (narrower than xtol + rtol |x|).
+    """
+    n = lo.size
+    lo, hi = lo.copy(), hi.copy()
+    ok_out = np.ones(n, dtype=bool)
+    frac = np.arange(1, points + 1) / (points + 1.0)
+    for _ in range(max_rounds):
+        open_ = (hi - lo > xtol + rtol * np.abs(hi)) & ok_out
+        if not open_.any():
+            break
+        i = np.flatnonzero(open_)
+        x = lo[i, None] + (hi[i] - lo[i])[:, None] * frac                 # (elements, points)
+        f, ok = func(np.repeat(i, points), x.ravel())
+        f, ok = f.reshape(x.shape), ok.reshape(x.shape)
+        ok_out[i] &= ok.all(axis=1)
+        up = f >= 0.0                                                      # NaN counts as < 0
+        k = np.where(up.any(axis=1), up.argmax(axis=1), points)            # first point at or above 0
+        new_lo = np.where(k > 0, x[np.arange(i.size), np.maximum(k - 1, 0)], lo[i])
+        new_hi = np.where(k < points, x[np.arange(i.size), np.minimum(k, points - 1)], hi[i])
+        lo[i], hi[i] = new_lo, new_hi
+    ok_out &= hi - lo <= xtol + rtol * np.abs(hi)
+    return hi, ok_out
 
 
 def margin_at(b, v, want_dip=False):

@@ -264,11 +264,13 @@ def _lift_off_bands(b, cvs, v_lift, v_trip, eps, growth, n_mid, limit_factor):
     if need.size:
         bn = b.take(need)
 
-        def margin(idx, x):
-            m = margin_at(bn.take(idx) if idx.size < need.size else bn, x)
+        every = np.arange(need.size)
+
+        def margin(idx, x):       # idx may repeat an element (k_section)
+            whole = idx.size == need.size and np.array_equal(idx, every)
+            m = margin_at(bn if whole else bn.take(idx), x)
             return m.margin, m.settled
-        # the few brackets still open after 12 steps hold a jump of the margin: the scalar path's brentq
-        # settles them one by one faster than array rounds on a handful of elements
+        # the few brackets still open after 12 steps hold a jump of the margin: 32 points per call there
         r, ok = chandrupatla(margin, lo[need], f_lo[need], hi[need], f_hi[need], xtol=1e-13, rtol=1e-13,
                              tail=(12, _TAIL))
         root[need] = r
