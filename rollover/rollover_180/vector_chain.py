@@ -196,8 +196,8 @@ def _emerge_times(b, cg_z, v_z, roll0, omega):
         res = np.where(f_lo >= 0.0, lo, np.inf)
         need = np.flatnonzero((f_lo < 0.0) & (f_hi > 0.0))
         if need.size:
-            root, _ = illinois(lambda idx, x: scaled(need[idx], x), lo[need], f_lo[need], hi[need], f_hi[need],
-                               xtol=1e-15, rtol=4 * np.finfo(float).eps)
+            root, _ = chandrupatla(lambda idx, x: scaled(need[idx], x), lo[need], f_lo[need], hi[need],
+                                   f_hi[need], xtol=1e-15, rtol=4 * np.finfo(float).eps)
             res[need] = root
         out[d] = res
     return out, ~rises
@@ -552,11 +552,9 @@ def _dips(b, cg_z, v_z, roll0, omega, t, t_emerge, dips):
         lo = np.where(left, lo, x1)
         x2n = np.where(left, x1, lo + ratio * (hi - lo))
         x1n = np.where(left, hi - ratio * (hi - lo), x2)
-        f2n = np.where(left, f1, np.nan)
-        f1n = np.where(left, np.nan, f2)
+        f_new = height(np.where(left, x1n, x2n))     # one new point per element and step
         x1, x2 = x1n, x2n
-        f1 = np.where(left, height(x1), f1n)
-        f2 = np.where(left, f2n, height(x2))
+        f1, f2 = np.where(left, f_new, f2), np.where(left, f1, f_new)
     d = np.maximum(0.0, np.maximum(-np.minimum(f1, f2), -height(top)))
     out[i] = np.where(d > FLAG_MIN_DEPTH, d, 0.0)
     return out
