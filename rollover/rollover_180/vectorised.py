@@ -195,6 +195,27 @@ def _solve_chunk(p, lift_off):
                 v_limit=v_limit), fallback
 
 
+def _settled_margin(b, v):
+    """(margin, settled) of :func:`margin_at`, with the few elements whose motion the vectorised chain
+    cannot follow (a pivot that swings back, a first landing on C, ...) evaluated by the scalar chain at
+    their speed — the same margin, where both settle — instead of handing the whole vehicle to the scalar
+    V2 search (whose bracket and brentq cost ~10–25 ms at a jump of the margin)."""
+    m = margin_at(b, v)
+    bad = np.flatnonzero(~m.settled)
+    if bad.size == 0:
+        return m.margin, m.settled
+    from .backends import ANALYTIC
+    from .v2 import _margin_at
+    margin, settled = m.margin.copy(), m.settled.copy()
+    for i in bad:
+        try:
+            margin[i] = _margin_at(b.scalar_body(i), ANALYTIC)(float(v[i]))
+        except RuntimeError:         # the scalar flight search gave up too: the element falls back
+            continue
+        settled[i] = True
+    return margin, settled
+
+
 def _lift_off_bands(b, cvs, v_lift, v_trip, eps, growth, n_mid, limit_factor):
     """The scalar ``_v2_lift_off_bands`` for all elements: first sample with margin ≥ 0, then Illinois."""
     n = cvs.size
@@ -231,8 +252,7 @@ def _lift_off_bands(b, cvs, v_lift, v_trip, eps, growth, n_mid, limit_factor):
         margin, settled = np.full(act.size, -np.inf), np.ones(act.size, dtype=bool)
         live = np.flatnonzero(~short)
         if live.size:
-            m = margin_at(b.take(act[live]) if live.size < n else b, v[act[live]])
-            margin[live], settled[live] = m.margin, m.settled
+            margin[live], settled[live] = _settled_margin(b.take(act[live]) if live.size < n else b, v[act[live]])
         fallback[act[~settled]] = True
         up = settled & (margin >= 0.0)
         ids = act[up]
@@ -257,9 +277,8 @@ def _lift_off_bands(b, cvs, v_lift, v_trip, eps, growth, n_mid, limit_factor):
     root = np.where(first, hi, np.nan)
     fix = np.flatnonzero(bracketed & ~first & ~fallback & lo_short)
     if fix.size:        # the root's bracket starts at a skipped sample: its margin, for the interpolation
-        m = margin_at(b.take(fix), lo[fix])
-        f_lo[fix] = m.margin
-        fallback[fix[~(m.settled & (m.margin < 0.0))]] = True       # (never seen: the certificate holds)
+        f_lo[fix], ok = _settled_margin(b.take(fix), lo[fix])
+        fallback[fix[~(ok & (f_lo[fix] < 0.0))]] = True       # (never seen: the certificate holds)
     need = np.flatnonzero(bracketed & ~first & ~fallback)
     if need.size:
         bn = b.take(need)
@@ -268,8 +287,7 @@ def _lift_off_bands(b, cvs, v_lift, v_trip, eps, growth, n_mid, limit_factor):
 
         def margin(idx, x):       # idx may repeat an element (k_section)
             whole = idx.size == need.size and np.array_equal(idx, every)
-            m = margin_at(bn if whole else bn.take(idx), x)
-            return m.margin, m.settled
+            return _settled_margin(bn if whole else bn.take(idx), x)
         # the few brackets still open after 12 steps hold a jump of the margin: 32 points per call there
         r, ok = chandrupatla(margin, lo[need], f_lo[need], hi[need], f_hi[need], xtol=1e-13, rtol=1e-13,
                              tail=(12, _TAIL))
@@ -370,8 +388,9 @@ def solve_v2_arrays(track, cg_height, body_height, *, roll_inertia, mass, g, tri
             f = np.asarray(_side_landing_angular_momentum_factor(
                 *(a[lifted] for a in flat[:3]), roll_inertia=flat[3][lifted], mass=flat[4][lifted],
                 trip_height=flat[6][lifted]))
-            for i in lifted[f <= 0.0]:
-                reason[i] = reason[i] + _NO_SIDE_ROLL
+            no_side = lifted[f <= 0.0]
+            with_suffix = np.array([t + _NO_SIDE_ROLL for t in texts], dtype=object)   # one string per code
+            reason[no_side] = with_suffix[code[no_side]]
     for i in fallback_idx:
         try:
             sol = _scalar_solution([float(a[i]) for a in flat], method, lift_off)
