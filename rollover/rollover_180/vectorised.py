@@ -234,6 +234,7 @@ def _lift_off_bands(b, cvs, v_lift, v_trip, eps, growth, n_mid, limit_factor):
     bracketed = np.zeros(n, dtype=bool)
     first = np.zeros(n, dtype=bool)         # the first sample already has margin ≥ 0: V2 is that sample
     prev_short, lo_short = np.zeros(n, dtype=bool), np.zeros(n, dtype=bool)   # margin known only as < 0
+    try_short = np.ones(n, dtype=bool)
     act = np.arange(n)
     while act.size:
         over = v[act] > v_limit[act]
@@ -246,9 +247,11 @@ def _lift_off_bands(b, cvs, v_lift, v_trip, eps, growth, n_mid, limit_factor):
         # at the lift-off-at-trip speeds a margin that is certainly negative needs no flight
         # (vector_chain.trip_short_of_the_roof); its value is computed later where a root's bracket starts there
         short = np.zeros(act.size, dtype=bool)
-        at_trip = np.flatnonzero(j[act] >= n_mid)
+        at_trip = np.flatnonzero((j[act] >= n_mid) & try_short[act])
         if at_trip.size:
             short[at_trip] = trip_short_of_the_roof(b.take(act[at_trip]), v[act[at_trip]])
+            # the trip energy only grows with the speed: after a first miss, a later hit is rare; stop asking
+            try_short[act[at_trip[~short[at_trip]]]] = False
         margin, settled = np.full(act.size, -np.inf), np.ones(act.size, dtype=bool)
         live = np.flatnonzero(~short)
         if live.size:
