@@ -265,7 +265,8 @@ def chandrupatla(func, lo, f_lo, hi, f_hi, *, xtol, rtol, max_iter=_MAX_ROOT_ITE
     # x1 the newest point, x2 the other end of the bracket, x3 the point before
     x1, f1, x2, f2 = hi.copy(), f_hi.copy(), lo.copy(), f_lo.copy()
     x3, f3 = x2.copy(), f2.copy()
-    t = np.full(n, 0.5)
+    with np.errstate(divide="ignore", invalid="ignore"):    # first step: the secant (regula falsi) point
+        t = np.clip(np.nan_to_num(f1 / (f1 - f2), nan=0.5), 0.02, 0.98)
     act = np.arange(n)
     for it in range(max_iter):
         if it >= tail[0] and 0 < act.size <= tail[1]:
