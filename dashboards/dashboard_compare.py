@@ -91,7 +91,7 @@ class CompareMixin:
         self.compare_figure = fig
         self.param.watch(lambda e: fig.set_log_x(e.new), "log_x")
         p["compare_plot"] = pn.pane.Bokeh(fig.figure, sizing_mode="stretch_width")
-        p["legend_compare"] = pn.pane.Bokeh(fig.legend_figure, width=fig.legend_figure.width, margin=0)
+        p["legend_compare"] = pn.pane.Bokeh(fig.legend, width=fig.legend.width, margin=0)
         self._stale["compare"] = True
 
     def _csv_button(self, key):

@@ -103,8 +103,8 @@ class LayoutMixin:
                           dashboard=True)
         self.figures[fam.key] = fig
         p[fam.key] = pn.pane.Bokeh(fig.figure, sizing_mode="stretch_width")
-        if getattr(fig, "legend_figure", None) is not None:
-            p[f"legend_{fam.key}"] = pn.pane.Bokeh(fig.legend_figure, width=fig.legend_figure.width, margin=0)
+        if getattr(fig, "legend", None) is not None:
+            p[f"legend_{fam.key}"] = pn.pane.Bokeh(fig.legend, width=fig.legend.width, margin=0)
         p[f"notes_{fam.key}"] = _html(f"rv-notes-{fam.key}")
         if fam.variant_note:
             p[f"variant_note_{fam.key}"] = pn.pane.Alert("", alert_type="warning", sizing_mode="stretch_width",

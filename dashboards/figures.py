@@ -96,15 +96,66 @@ def _legend_item(fig, label, method, fields, real, **style):
     return models.LegendItem(label=_value(label), renderers=[proxy])
 
 
-def _legend_figure(height, output_backend):
-    """An empty, axis-less figure that only carries a legend."""
-    models, plotting = _bokeh()
-    fig = plotting.figure(width=300, height=height, toolbar_location=None, tools="", output_backend=output_backend,
-                          x_range=models.Range1d(0, 1), y_range=models.Range1d(0, 1), min_border=0)
-    fig.axis.visible = False
-    fig.grid.visible = False
-    fig.outline_line_color = None
-    return fig
+#: CSS border style of a Bokeh line dash in a legend swatch (CSS has no dot-dash).
+_CSS_DASH = {"solid": "solid", "dashed": "dashed", "dotted": "dotted", "dotdash": "dashed", "dashdot": "dashed"}
+
+_TOGGLE_JS = """
+const on = cb_obj.active;
+for (const m of cb_obj.document.all_models) {
+  if (m.tags == null || m.tags.length == 0) { continue; }
+  for (let i = 0; i < TAGS.length; i++) {
+    if (m.tags.includes(TAGS[i])) { m.visible = on.includes(i); }
+  }
+}
+"""
+
+
+def _swatch_css(kind, style):
+    """CSS of a legend swatch: a line (colour, width, dash) or a filled box (colour, alpha)."""
+    if kind == "line":
+        dash = _CSS_DASH.get(style.get("line_dash", "solid"), "solid")
+        return f"height:0;border-top:{style.get('line_width', 1.5):g}px {dash} {style['line_color']};"
+    return f"height:10px;background:{style['fill_color']};opacity:{style.get('fill_alpha', 1.0):g};"
+
+
+def _legend_checkboxes(entries, height, name=None):
+    """A legend as one Bokeh ``CheckboxGroup`` (one model, plus one CustomJS): a swatch and a label per
+    entry, unticking an entry hides its renderer(s).
+
+    ``entries``: ``[(label, kind, style, renderers)]``, ``kind`` "line" or "fill". It replaces a legend
+    figure of proxy renderers (~150 Bokeh models for 12 entries, and a second canvas to lay out and
+    paint on the first load; issue 14 item 10). Like the proxies it references no live model: the
+    toggle finds the renderers by tag, so no data update touches it (BokehJS re-renders a widget only
+    when its own properties change: a changed label, see :meth:`CurveFigure.update`).
+    """
+    models, _ = _bokeh()
+    tags, css = [], [":host{font-size:11px;}",
+                     ".bk-input-group>label{display:flex;align-items:center;margin:1px 0;white-space:normal;line-height:1.2;}",
+                     ".bk-input-group>label>span::before{content:'';display:inline-block;flex:none;width:22px;"
+                     "margin:0 6px 0 4px;vertical-align:middle;}",
+                     ".bk-input-group>label>span{display:flex;align-items:center;top:0;}",
+                     "input:not(:checked)+span{color:#999;}"]
+    for i, (_, kind, style, real) in enumerate(entries):
+        _link_counter[0] += 1
+        tag = f"rv-legend-{_link_counter[0]}"
+        tags.append(tag)
+        for r in (real if isinstance(real, (list, tuple)) else [real]):
+            r.tags = list(r.tags) + [tag]
+        css.append(f".bk-input-group>label:nth-child({i + 1})>span::before{{{_swatch_css(kind, style)}}}")
+    import json
+    widget = models.CheckboxGroup(labels=[e[0] for e in entries], active=list(range(len(entries))), width=300,
+                                  height=None, stylesheets=["\n".join(css)], css_classes=["rv-legend"], name=name,
+                                  margin=(10, 5, 5, 5))
+    widget.js_on_change("active", models.CustomJS(code=_TOGGLE_JS.replace("TAGS", json.dumps(tags))))
+    return widget
+
+
+def _add_glyph(fig, source, glyph_class, *, name=None, **props):
+    """A renderer with only its glyph: BokehJS derives the nonselection/muted glyphs ("auto"), where
+    ``figure.line`` etc. would add two more glyph models per renderer (no selection or mute tools here)."""
+    models, _ = _bokeh()
+    kw = {} if name is None else dict(name=name)
+    return fig.add_glyph(source, getattr(models, glyph_class)(**props), **kw)
 
 
 class CurveFigure:
@@ -126,20 +177,17 @@ class CurveFigure:
         self.fig = fig = _new_figure(data["title"], data["x_label"], data["y_label"], log_x=log_x, log_y=log_y,
                                      output_backend=output_backend, height=height, name=key)
         self.sources, self._items, curve_renderers = {}, {}, []
-        # With ``separate_legend`` the legend lives in a figure of its own (``legend_figure``) that no
-        # update touches: its proxy renderers then cost the plot's repaint nothing.
-        self.legend_figure = _legend_figure(height, output_backend) if separate_legend else None
-        lfig = self.legend_figure if separate_legend else fig
+        # entries of the legend, by key: [label, kind ("line" or "fill"), style, real renderer, method, fields]
+        entries = {}
         dt = data["dt"]
-        items = []
         # no-force bands (behind everything)
         for st in band_statuses():
             style = band_style(st)
             src = models.ColumnDataSource(dict(x0=[], x1=[]), name=f"{key}:band_{st}")
             look = dict(fill_color=style["color"], fill_alpha=style["alpha"], line_alpha=0)
-            r = fig.vstrip(x0="x0", x1="x1", source=src, **look)
+            r = _add_glyph(fig, src, "VStrip", x0="x0", x1="x1", **look)
             self.sources[f"band_{st}"] = src
-            self._items[f"band_{st}"] = _legend_item(lfig, style["label"], "vstrip", ("x0", "x1"), r, **look)
+            entries[f"band_{st}"] = [style["label"], "fill", look, r, "vstrip", ("x0", "x1")]
         # rollover region above the highlighted curve: drawn from the highlighted curve's own source
         # (one data change per update instead of two)
         top = 1e6 if log_y else 1e3
@@ -148,42 +196,59 @@ class CurveFigure:
         hl_src = models.ColumnDataSource(dict(dt=dt, k=hl["k"], top=_top(hl["k"], top)),
                                          name=f"{key}:{data['highlight']}")
         look = dict(fill_color=ROLLOVER_FILL, fill_alpha=0.10)
-        r = fig.varea(x="dt", y1="k", y2="top", source=hl_src, **look)
+        r = _add_glyph(fig, hl_src, "VArea", x="dt", y1="k", y2="top", **look)
         self.sources["rollover"] = hl_src
-        self._items["rollover"] = _legend_item(lfig, "rollover (above the current curve)", "varea", ("x", "y1", "y2"),
-                                               r, **look)
+        entries["rollover"] = ["rollover (above the current curve)", "fill", look, r, "varea", ("x", "y1", "y2")]
         for line in data["lines"]:
             src = models.ColumnDataSource(dict(dt=[dt[0], dt[-1]], k=[line["y"], line["y"]]), name=f"{key}:line_{line['key']}")
             look = dict(line_color=line["color"], line_dash=line["dash"], line_width=1.5)
-            r = fig.line("dt", "k", source=src, name=line.get("name", line["label"]), **look)
+            r = _add_glyph(fig, src, "Line", x="dt", y="k", name=line.get("name", line["label"]), **look)
             self.sources[f"line_{line['key']}"] = src
-            self._items[f"line_{line['key']}"] = _legend_item(lfig, line["label"], "line", ("x", "y"), r, **look)
+            entries[f"line_{line['key']}"] = [line["label"], "line", look, r, "line", ("x", "y")]
             curve_renderers.append(r)
         self._curve_renderers = {}
         for c in data["curves"]:
             src = hl_src if c["key"] == self._highlight else models.ColumnDataSource(dict(dt=dt, k=c["k"]),
                                                                                       name=f"{key}:{c['key']}")
             look = dict(line_color=c["color"], line_width=c["width"], line_dash=c["dash"])
-            r = fig.line("dt", "k", source=src, name=c.get("name", c["label"]), **look)
+            r = _add_glyph(fig, src, "Line", x="dt", y="k", name=c.get("name", c["label"]), **look)
             self.sources[c["key"]] = src
             self._curve_renderers[c["key"]] = r
             curve_renderers.append(r)
-            self._items[c["key"]] = _legend_item(lfig, c["label"], "line", ("x", "y"), r, **look)
+            entries[c["key"]] = [c["label"], "line", look, r, "line", ("x", "y")]
         order = [c["key"] for c in data["curves"]] + [f"line_{ln['key']}" for ln in data["lines"]] + \
             ["rollover"] + [f"band_{st}" for st in band_statuses()]
-        items = [self._items[k] for k in order]
         fig.x_range.renderers = curve_renderers
         fig.y_range.renderers = curve_renderers
-        legend = models.Legend(items=items, click_policy="hide", label_text_font_size="11px", spacing=0,
-                               glyph_height=14, glyph_width=22)
         if separate_legend:
-            legend.location = "top_left"
-            lfig.add_layout(legend)
+            # the dashboard: the legend is a CheckboxGroup beside the plot (``legend``), no proxies
+            self._legend_order = order
+            self.legend = _legend_checkboxes([entries[k][:4] for k in order], height, name=f"{key}:legend")
         else:
-            fig.add_layout(legend, "right")
+            # standalone (the report): an in-figure Legend of proxies (see _legend_item)
+            self._legend_order = None
+            self.legend = None
+            for k in order:
+                label, _, look, r, method, fields = entries[k]
+                self._items[k] = _legend_item(fig, label, method, fields, r, **look)
+            fig.add_layout(models.Legend(items=[self._items[k] for k in order], click_policy="hide",
+                                         label_text_font_size="11px", spacing=0, glyph_height=14, glyph_width=22),
+                           "right")
         fig.add_tools(models.HoverTool(renderers=list(self._curve_renderers.values()),
                                        tooltips=[("curve", "$name"), ("Δt [s]", "@dt{0.0000}"), ("k [-]", "@k{0.000}")]))
         self.update(data, force=True)
+
+    def _set_label(self, key, label):
+        """Set a legend entry's label if it changed (the widget's labels or the Legend item's)."""
+        if self._legend_order is not None:
+            labels = self.legend.labels
+            i = self._legend_order.index(key)
+            if labels[i] != label:
+                self.legend.labels = labels[:i] + [label] + labels[i + 1:]
+        else:
+            item = self._items[key]
+            if _label(item) != label:
+                item.label = _value(label)
 
     @property
     def figure(self):
@@ -206,11 +271,11 @@ class CurveFigure:
 
     @property
     def layout(self):
-        """The plot, with its legend figure beside it when the legend is separate (a Bokeh Row)."""
-        if self.legend_figure is None:
+        """The plot, with its legend beside it when the legend is separate (a Bokeh Row)."""
+        if self.legend is None:
             return self.fig
         from bokeh.layouts import row
-        return row(self.fig, self.legend_figure, sizing_mode="stretch_width")
+        return row(self.fig, self.legend, sizing_mode="stretch_width")
 
     @staticmethod
     def _set(src, **cols):
@@ -243,17 +308,14 @@ class CurveFigure:
                 src.data = dict(dt=dt, **cols)
             else:
                 self._set(src, **cols)
-            item, r = self._items[c["key"]], self._curve_renderers[c["key"]]
-            if _label(item) != c["label"]:
-                item.label = _value(c["label"])
+            r = self._curve_renderers[c["key"]]
+            self._set_label(c["key"], c["label"])
             if r.name != c.get("name", c["label"]):
                 r.name = c.get("name", c["label"])
         for line in data["lines"]:
             self._set(self.sources[f"line_{line['key']}"], dt=np.array([dt[0], dt[-1]]),
                       k=np.array([line["y"], line["y"]], dtype=float))
-            item = self._items[f"line_{line['key']}"]
-            if _label(item) != line["label"]:
-                item.label = _value(line["label"])
+            self._set_label(f"line_{line['key']}", line["label"])
         for st in band_statuses():
             bands = [b for b in data["bands"] if b["status"] == st]
             self._set(self.sources[f"band_{st}"], x0=np.array([b["x0"] for b in bands], dtype=float),
