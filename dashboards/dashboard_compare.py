@@ -77,10 +77,10 @@ class CompareMixin:
             self._build_compare_figure()
         p["compare_table"] = _html("rv-compare-table")
         p["notes_compare"] = _html("rv-notes-compare")
-        # a CSV download per figure (the data it plots)
-        for fam in FAM.FAMILIES:
-            w[f"csv_{fam.key}"] = self._csv_button(fam.key)
-        w["csv_compare"] = self._csv_button(CV.COMPARE_KEY)
+        # a CSV download per figure (the data it plots); in a server session built with its tab
+        if not self._lazy:
+            for key in [fam.key for fam in FAM.FAMILIES] + [CV.COMPARE_KEY]:
+                self._csv_widget(key)
 
     def _build_compare_figure(self):
         if self.compare_figure is not None:
@@ -93,6 +93,13 @@ class CompareMixin:
         p["compare_plot"] = pn.pane.Bokeh(fig.figure, sizing_mode="stretch_width")
         p["legend_compare"] = pn.pane.Bokeh(fig.legend, width=fig.legend.width, margin=0)
         self._stale["compare"] = True
+
+    def _csv_widget(self, key):
+        """The CSV download of figure ``key`` (``widgets["csv_<key>"]``), made on first use."""
+        name = f"csv_{key}"
+        if name not in self.widgets:
+            self.widgets[name] = self._csv_button(key)
+        return self.widgets[name]
 
     def _csv_button(self, key):
         def callback():
@@ -212,7 +219,7 @@ class CompareMixin:
         p, w = self.panes, self.widgets
         return pn.Column(w["compare"], p["compare_table"],
                          pn.Row(p["compare_plot"], p["legend_compare"], sizing_mode="stretch_width", margin=0),
-                         w["csv_compare"], p["notes_compare"], sizing_mode="stretch_width")
+                         self._csv_widget(CV.COMPARE_KEY), p["notes_compare"], sizing_mode="stretch_width")
 
     def _update_compare(self):
         self._build_compare_figure()

@@ -181,7 +181,7 @@ class LayoutMixin:
         return pn.Row(sidebar, main, sizing_mode="stretch_width", css_classes=["rv-dashboard"])
 
     def _tab_contents(self, views):
-        w, p = self.widgets, self.panes
+        p = self.panes
         if views == ("compare",):
             return self._compare_tab()
         if views == ("paper",):
@@ -190,7 +190,7 @@ class LayoutMixin:
             return self.uncertainty_view
         if not views:
             return self._equations()
-        return pn.Column(*[pn.Column(self.view(v), w[f"csv_{v}"], sizing_mode="stretch_width") for v in views],
+        return pn.Column(*[pn.Column(self.view(v), self._csv_widget(v), sizing_mode="stretch_width") for v in views],
                          sizing_mode="stretch_width")
 
     def _ensure_tab(self, index):

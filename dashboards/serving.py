@@ -27,7 +27,7 @@ import time
 import urllib.request
 from urllib.parse import urlsplit
 
-__all__ = ["LOCAL_HOSTNAMES", "HostCheck", "install_host_check", "serve_dashboard", "free_port", "wait_for",
+__all__ = ["LOCAL_HOSTNAMES", "DEVELOPER_CHECKS", "skip_developer_checks", "HostCheck", "install_host_check", "serve_dashboard", "free_port", "wait_for",
            "panel_serve_command", "wait_until_serving", "check_num_procs", "stop_server", "PID_HEADER", "PID_HEADER_ENV",
            "quiet_closed_connections"]
 
@@ -196,6 +196,30 @@ def check_num_procs(num_procs, show=False, start=True):
     return num_procs
 
 
+#: Bokeh's developer diagnostics, off when serving (environment variable -> what it checks).
+DEVELOPER_CHECKS = {
+    "BOKEH_VALIDATE_DOC": "every new session's document is validated (Document.validate)",
+    "BOKEH_PERFORM_ERROR_DIAGNOSTICS": "every on_change callback's signature is inspected",
+}
+
+
+def skip_developer_checks():
+    """Turn off Bokeh's per-session developer checks (:data:`DEVELOPER_CHECKS`) unless the environment sets them.
+
+    They cost ~20 % of a session's build on the server (issue 14 item 10: ``inspect.signature`` of
+    ~280 Panel callbacks per session, and a walk over every model of the new document) and find
+    nothing in a fixed app: the tests run with both on and check the served first document's
+    integrity (tests/test_dashboard.py). Setting ``BOKEH_VALIDATE_DOC=1`` /
+    ``BOKEH_PERFORM_ERROR_DIAGNOSTICS=1`` keeps them on.
+    """
+    from bokeh.settings import settings
+
+    if "BOKEH_VALIDATE_DOC" not in os.environ:
+        settings.perform_document_validation.set_value(False)
+    if "BOKEH_PERFORM_ERROR_DIAGNOSTICS" not in os.environ:
+        settings.perform_error_diagnostics.set_value(False)
+
+
 def serve_dashboard(port=5006, address="127.0.0.1", allowed_hosts=(), show=False, start=True, num_procs=1,
                     use_xheaders=False):
     """Serve one fresh dashboard per browser session at ``http://ADDRESS:PORT/app``.
@@ -230,6 +254,7 @@ def serve_dashboard(port=5006, address="127.0.0.1", allowed_hosts=(), show=False
         With ``num_procs`` > 1 this returns only in a worker, after its loop stopped.
     """
     num_procs = check_num_procs(num_procs, show=show, start=start)
+    skip_developer_checks()
     import panel as pn
 
     from dashboards import create_dashboard
