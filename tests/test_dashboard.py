@@ -433,3 +433,68 @@ def test_server_session_builds_the_first_tab_and_the_rest_on_first_view(monkeypa
         d.log_x = False  # built figures switch, the others are built with the current axis
         d.tabs.active = D.TAB_NAMES.index("Equations")
         assert any(type(m).__name__ == "KaTeX" for m in doc.models)
+
+
+def _served_first_document(monkeypatch):
+    from bokeh.document import Document
+    from panel.io.state import set_curdoc
+
+    import dashboards.dashboard as D
+
+    monkeypatch.setattr(D, "_in_server", lambda: True)
+    doc = Document()
+    with set_curdoc(doc):
+        d = D.RolloverDashboard()
+        doc.add_root(d.__panel__().get_root(doc))
+    return d, doc
+
+
+def test_served_first_document_stays_small(monkeypatch):
+    """Issue 14 item 10: a session's server CPU and the page's first load grow with the number of Bokeh
+    models in its first document. Before: 381 models, 150 of them a legend figure of 12 proxy renderers
+    (each proxy a renderer, three glyphs, a source with its selection, a view, a CustomJS) and 24 more
+    from explicit nonselection/muted glyphs; after: 209 (a CheckboxGroup legend, one glyph per renderer)."""
+    from bokeh.models import CheckboxGroup, GlyphRenderer, Plot
+
+    d, doc = _served_first_document(monkeypatch)
+    assert len(doc.models) <= 215
+    plots = [m for m in doc.models if isinstance(m, Plot)]
+    assert [p.name for p in plots] == ["obstacle_vy0"]  # no legend figure beside the plot
+    fig = d.figures["obstacle_vy0"]
+    # every drawn renderer is a real one (no legend proxies), with only its glyph
+    renderers = [m for m in doc.models if isinstance(m, GlyphRenderer)]
+    assert set(renderers) == set(fig.fig.renderers)
+    assert all(r.nonselection_glyph == "auto" and r.muted_glyph == "auto" for r in renderers)
+    legend = d.panes["legend_obstacle_vy0"].object
+    assert isinstance(legend, CheckboxGroup) and doc.get_model_by_id(legend.id) is legend
+    assert legend.active == list(range(len(legend.labels)))
+
+
+def test_served_first_document_passes_bokehs_integrity_check(monkeypatch):
+    """The server skips Bokeh's per-session document validation (dashboards.serving.skip_developer_checks);
+    this is where it is done instead."""
+    from bokeh.core.validation.check import check_integrity
+
+    _, doc = _served_first_document(monkeypatch)
+    issues = check_integrity(doc.models)
+    assert not issues.error and not issues.warning, issues
+
+
+def test_legend_entries_toggle_their_own_renderers(dash):
+    """The dashboard's legend (a CheckboxGroup) hides entry i's renderers by the i-th tag in its CustomJS;
+    each tag sits on exactly the renderer(s) of its entry, and the labels follow the data's."""
+    import json
+
+    fig = dash.figures["obstacle_vy0"]
+    legend = fig.legend
+    code = legend.js_property_callbacks["change:active"][0].code
+    tags = json.loads(code[code.index("["):code.index("]") + 1])
+    assert len(tags) == len(legend.labels) == len(fig._legend_order)
+    tagged = {tag: [r for r in fig.fig.renderers if tag in r.tags] for tag in tags}
+    assert all(len(rs) == 1 for rs in tagged.values())
+    data = D.obstacle_vy0_data(dash.scenario)
+    for c in data["curves"]:
+        i = fig._legend_order.index(c["key"])
+        assert legend.labels[i] == c["label"]
+        assert tagged[tags[i]] == [fig._curve_renderers[c["key"]]]
+    assert tagged[tags[fig._legend_order.index("rollover")]][0].data_source is fig.sources["rollover"]
