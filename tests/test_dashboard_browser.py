@@ -212,6 +212,21 @@ def test_motion_view_scrubs_in_the_browser(session):
     session.page.wait_for_timeout(500)
 
 
+def test_legend_hides_and_shows_a_curve(session):
+    """The legend beside the plot is one CheckboxGroup (issue 14 item 10: no legend figure of proxy
+    renderers): unticking an entry hides its curve in the page, ticking it shows it again."""
+    page = session.page
+    visible = """() => [...Bokeh.documents[0].all_models].filter(
+        m => m.type == 'GlyphRenderer' && m.name == 'V_y0 = 10 km/h').map(m => m.visible)"""
+    assert page.evaluate(visible) == [True]
+    entry = page.locator(".rv-legend label", has_text="V_y0 = 10 km/h").first
+    entry.scroll_into_view_if_needed()
+    entry.click()
+    session.wait(lambda: page.evaluate(visible) == [False], "the curve was not hidden")
+    entry.click()
+    session.wait(lambda: page.evaluate(visible) == [True], "the curve was not shown again")
+
+
 def test_zoom_survives_an_update(session):
     page = session.page
     plot = page.locator(".rv-main canvas").first
