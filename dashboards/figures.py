@@ -152,10 +152,34 @@ def _legend_checkboxes(entries, height, name=None):
 
 def _add_glyph(fig, source, glyph_class, *, name=None, **props):
     """A renderer with only its glyph: BokehJS derives the nonselection/muted glyphs ("auto"), where
-    ``figure.line`` etc. would add two more glyph models per renderer (no selection or mute tools here)."""
+    ``figure.line`` etc. would add two more glyph models per renderer (no selection or mute tools here).
+    Its view filters with the figure's one shared, stateless :class:`AllIndices` (see :func:`_shared`)."""
     models, _ = _bokeh()
     kw = {} if name is None else dict(name=name)
-    return fig.add_glyph(source, getattr(models, glyph_class)(**props), **kw)
+    view = models.CDSView(filter=_shared(fig)["filter"])
+    return fig.add_glyph(source, getattr(models, glyph_class)(**props), view=view, **kw)
+
+
+def _source(fig, data, name):
+    """A ColumnDataSource with the figure's shared selection policy (:func:`_shared`)."""
+    models, _ = _bokeh()
+    return models.ColumnDataSource(data, name=name, selection_policy=_shared(fig)["policy"])
+
+
+_SHARED = "_rv_shared"
+
+
+def _shared(fig):
+    """The stateless models every source / view of one figure can share: ``policy`` (UnionRenderers,
+    a selection policy without state) and ``filter`` (AllIndices, a pure function of its source).
+    By default each source and each view brings its own (two models per curve, issue 14 item 10).
+    The per-source Selection and the per-renderer CDSView hold state and stay one each."""
+    models, _ = _bokeh()
+    shared = fig.__dict__.get(_SHARED)
+    if shared is None:
+        shared = dict(policy=models.UnionRenderers(), filter=models.AllIndices())
+        fig.__dict__[_SHARED] = shared
+    return shared
 
 
 class CurveFigure:
@@ -183,7 +207,7 @@ class CurveFigure:
         # no-force bands (behind everything)
         for st in band_statuses():
             style = band_style(st)
-            src = models.ColumnDataSource(dict(x0=[], x1=[]), name=f"{key}:band_{st}")
+            src = _source(fig, dict(x0=[], x1=[]), f"{key}:band_{st}")
             look = dict(fill_color=style["color"], fill_alpha=style["alpha"], line_alpha=0)
             r = _add_glyph(fig, src, "VStrip", x0="x0", x1="x1", **look)
             self.sources[f"band_{st}"] = src
@@ -193,14 +217,13 @@ class CurveFigure:
         top = 1e6 if log_y else 1e3
         hl = next(c for c in data["curves"] if c["key"] == data["highlight"])
         self._highlight = data["highlight"]
-        hl_src = models.ColumnDataSource(dict(dt=dt, k=hl["k"], top=_top(hl["k"], top)),
-                                         name=f"{key}:{data['highlight']}")
+        hl_src = _source(fig, dict(dt=dt, k=hl["k"], top=_top(hl["k"], top)), f"{key}:{data['highlight']}")
         look = dict(fill_color=ROLLOVER_FILL, fill_alpha=0.10)
         r = _add_glyph(fig, hl_src, "VArea", x="dt", y1="k", y2="top", **look)
         self.sources["rollover"] = hl_src
         entries["rollover"] = ["rollover (above the current curve)", "fill", look, r, "varea", ("x", "y1", "y2")]
         for line in data["lines"]:
-            src = models.ColumnDataSource(dict(dt=[dt[0], dt[-1]], k=[line["y"], line["y"]]), name=f"{key}:line_{line['key']}")
+            src = _source(fig, dict(dt=[dt[0], dt[-1]], k=[line["y"], line["y"]]), f"{key}:line_{line['key']}")
             look = dict(line_color=line["color"], line_dash=line["dash"], line_width=1.5)
             r = _add_glyph(fig, src, "Line", x="dt", y="k", name=line.get("name", line["label"]), **look)
             self.sources[f"line_{line['key']}"] = src
@@ -208,8 +231,7 @@ class CurveFigure:
             curve_renderers.append(r)
         self._curve_renderers = {}
         for c in data["curves"]:
-            src = hl_src if c["key"] == self._highlight else models.ColumnDataSource(dict(dt=dt, k=c["k"]),
-                                                                                      name=f"{key}:{c['key']}")
+            src = hl_src if c["key"] == self._highlight else _source(fig, dict(dt=dt, k=c["k"]), f"{key}:{c['key']}")
             look = dict(line_color=c["color"], line_width=c["width"], line_dash=c["dash"])
             r = _add_glyph(fig, src, "Line", x="dt", y="k", name=c.get("name", c["label"]), **look)
             self.sources[c["key"]] = src

@@ -453,11 +453,12 @@ def test_served_first_document_stays_small(monkeypatch):
     """Issue 14 item 10: a session's server CPU and the page's first load grow with the number of Bokeh
     models in its first document. Before: 381 models, 150 of them a legend figure of 12 proxy renderers
     (each proxy a renderer, three glyphs, a source with its selection, a view, a CustomJS) and 24 more
-    from explicit nonselection/muted glyphs; after: 209 (a CheckboxGroup legend, one glyph per renderer)."""
+    from explicit nonselection/muted glyphs; after: 188 (a CheckboxGroup legend, one glyph per renderer,
+    one selection policy and one index filter shared by the figure's sources and views)."""
     from bokeh.models import CheckboxGroup, GlyphRenderer, Plot
 
     d, doc = _served_first_document(monkeypatch)
-    assert len(doc.models) <= 215
+    assert len(doc.models) <= 195
     plots = [m for m in doc.models if isinstance(m, Plot)]
     assert [p.name for p in plots] == ["obstacle_vy0"]  # no legend figure beside the plot
     fig = d.figures["obstacle_vy0"]
@@ -465,6 +466,7 @@ def test_served_first_document_stays_small(monkeypatch):
     renderers = [m for m in doc.models if isinstance(m, GlyphRenderer)]
     assert set(renderers) == set(fig.fig.renderers)
     assert all(r.nonselection_glyph == "auto" and r.muted_glyph == "auto" for r in renderers)
+    assert len({r.view.filter for r in renderers}) == 1 and len({r.data_source.selection_policy for r in renderers}) == 1
     legend = d.panes["legend_obstacle_vy0"].object
     assert isinstance(legend, CheckboxGroup) and doc.get_model_by_id(legend.id) is legend
     assert legend.active == list(range(len(legend.labels)))
