@@ -14,8 +14,9 @@ Chromium without a GPU, where every visible Bokeh figure costs ~20 ms of repaint
   hidden views are marked stale and recomputed when their tab is opened; in a server session the
   other tabs (their figures, the Compare figure, the KaTeX equations) are not even built until their
   first view, so a new session costs what its first tab shows (issue 14 item 10);
-- the legends sit in figures of their own that no update touches (BokehJS rebuilds a legend whenever
-  anything its items reference changes, and its renderers cost every repaint);
+- the legends are CheckboxGroups beside the plots that no update touches (BokehJS rebuilds a Legend
+  whenever anything its items reference changes; the toggle finds its renderers by tag), one Bokeh
+  model each where a legend figure of proxy renderers was ~150 (issue 14 item 10);
 - titles and legend labels do not carry slider values (a title change re-lays out the figure);
 - the table and the notes follow TEXT_DELAY_MS after the last change (in a server session), the
   §3.2 views and the paper check a tick after the plots: the curves go first;

@@ -83,6 +83,8 @@ def _legend_item(fig, label, method, fields, real, **style):
     a legend pointing at the live renderers rebuilds itself (and forces a style recalculation) on
     every data update. The proxy keeps the legend static; clicking it toggles the real renderer(s),
     found by tag, so the link references no live model (it also works in static HTML exports).
+    Used for the in-figure legends of standalone figures (the report); the dashboard's curve figures
+    use :func:`_legend_checkboxes` (one model instead of ~12 per entry).
     """
     models, _ = _bokeh()
     # one NaN row: nothing is drawn in the plot, but the legend has a row to draw its glyph from
