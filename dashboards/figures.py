@@ -8,6 +8,8 @@ in :mod:`dashboards.families`.
 """
 from __future__ import annotations
 
+import json
+
 import numpy as np
 
 from rollover import ALWAYS_ROLLS, CRITICAL, OUTSIDE_MODEL, STATUS_REASONS
@@ -120,7 +122,7 @@ def _swatch_css(kind, style):
     return f"height:10px;background:{style['fill_color']};opacity:{style.get('fill_alpha', 1.0):g};"
 
 
-def _legend_checkboxes(entries, height, name=None):
+def _legend_checkboxes(entries, name=None):
     """A legend as one Bokeh ``CheckboxGroup`` (one model, plus one CustomJS): a swatch and a label per
     entry, unticking an entry hides its renderer(s).
 
@@ -144,7 +146,6 @@ def _legend_checkboxes(entries, height, name=None):
         for r in (real if isinstance(real, (list, tuple)) else [real]):
             r.tags = list(r.tags) + [tag]
         css.append(f".bk-input-group>label:nth-child({i + 1})>span::before{{{_swatch_css(kind, style)}}}")
-    import json
     widget = models.CheckboxGroup(labels=[e[0] for e in entries], active=list(range(len(entries))), width=300,
                                   height=None, stylesheets=["\n".join(css)], css_classes=["rv-legend"], name=name,
                                   margin=(10, 5, 5, 5))
@@ -152,36 +153,22 @@ def _legend_checkboxes(entries, height, name=None):
     return widget
 
 
-def _add_glyph(fig, source, glyph_class, *, name=None, **props):
+def _add_glyph(fig, source, glyph_class, *, view_filter, name=None, **props):
     """A renderer with only its glyph: BokehJS derives the nonselection/muted glyphs ("auto"), where
     ``figure.line`` etc. would add two more glyph models per renderer (no selection or mute tools here).
-    Its view filters with the figure's one shared, stateless :class:`AllIndices` (see :func:`_shared`)."""
+    Its view filters with ``view_filter``, the figure's one shared :class:`AllIndices` (:func:`_shared_models`)."""
     models, _ = _bokeh()
     kw = {} if name is None else dict(name=name)
-    view = models.CDSView(filter=_shared(fig)["filter"])
-    return fig.add_glyph(source, getattr(models, glyph_class)(**props), view=view, **kw)
+    return fig.add_glyph(source, getattr(models, glyph_class)(**props), view=models.CDSView(filter=view_filter), **kw)
 
 
-def _source(fig, data, name):
-    """A ColumnDataSource with the figure's shared selection policy (:func:`_shared`)."""
-    models, _ = _bokeh()
-    return models.ColumnDataSource(data, name=name, selection_policy=_shared(fig)["policy"])
-
-
-_SHARED = "_rv_shared"
-
-
-def _shared(fig):
-    """The stateless models every source / view of one figure can share: ``policy`` (UnionRenderers,
+def _shared_models():
+    """The stateless models the sources and views of one figure can share: ``policy`` (UnionRenderers,
     a selection policy without state) and ``filter`` (AllIndices, a pure function of its source).
-    By default each source and each view brings its own (two models per curve, issue 14 item 10).
-    The per-source Selection and the per-renderer CDSView hold state and stay one each."""
+    By default each source and each view brings its own (two models per curve, issue 14 item 10);
+    the per-source Selection and the per-renderer CDSView hold state and stay one each."""
     models, _ = _bokeh()
-    shared = fig.__dict__.get(_SHARED)
-    if shared is None:
-        shared = dict(policy=models.UnionRenderers(), filter=models.AllIndices())
-        fig.__dict__[_SHARED] = shared
-    return shared
+    return dict(policy=models.UnionRenderers(), filter=models.AllIndices())
 
 
 class CurveFigure:
@@ -205,13 +192,21 @@ class CurveFigure:
         self.sources, self._items, curve_renderers = {}, {}, []
         # entries of the legend, by key: [label, kind ("line" or "fill"), style, real renderer, method, fields]
         entries = {}
+        shared = _shared_models()
+
+        def source(data, name):
+            return models.ColumnDataSource(data, name=name, selection_policy=shared["policy"])
+
+        def glyph(src, glyph_class, **props):
+            return _add_glyph(fig, src, glyph_class, view_filter=shared["filter"], **props)
+
         dt = data["dt"]
         # no-force bands (behind everything)
         for st in band_statuses():
             style = band_style(st)
-            src = _source(fig, dict(x0=[], x1=[]), f"{key}:band_{st}")
+            src = source(dict(x0=[], x1=[]), f"{key}:band_{st}")
             look = dict(fill_color=style["color"], fill_alpha=style["alpha"], line_alpha=0)
-            r = _add_glyph(fig, src, "VStrip", x0="x0", x1="x1", **look)
+            r = glyph(src, "VStrip", x0="x0", x1="x1", **look)
             self.sources[f"band_{st}"] = src
             entries[f"band_{st}"] = [style["label"], "fill", look, r, "vstrip", ("x0", "x1")]
         # rollover region above the highlighted curve: drawn from the highlighted curve's own source
@@ -219,23 +214,23 @@ class CurveFigure:
         top = 1e6 if log_y else 1e3
         hl = next(c for c in data["curves"] if c["key"] == data["highlight"])
         self._highlight = data["highlight"]
-        hl_src = _source(fig, dict(dt=dt, k=hl["k"], top=_top(hl["k"], top)), f"{key}:{data['highlight']}")
+        hl_src = source(dict(dt=dt, k=hl["k"], top=_top(hl["k"], top)), f"{key}:{data['highlight']}")
         look = dict(fill_color=ROLLOVER_FILL, fill_alpha=0.10)
-        r = _add_glyph(fig, hl_src, "VArea", x="dt", y1="k", y2="top", **look)
+        r = glyph(hl_src, "VArea", x="dt", y1="k", y2="top", **look)
         self.sources["rollover"] = hl_src
         entries["rollover"] = ["rollover (above the current curve)", "fill", look, r, "varea", ("x", "y1", "y2")]
         for line in data["lines"]:
-            src = _source(fig, dict(dt=[dt[0], dt[-1]], k=[line["y"], line["y"]]), f"{key}:line_{line['key']}")
+            src = source(dict(dt=[dt[0], dt[-1]], k=[line["y"], line["y"]]), f"{key}:line_{line['key']}")
             look = dict(line_color=line["color"], line_dash=line["dash"], line_width=1.5)
-            r = _add_glyph(fig, src, "Line", x="dt", y="k", name=line.get("name", line["label"]), **look)
+            r = glyph(src, "Line", x="dt", y="k", name=line.get("name", line["label"]), **look)
             self.sources[f"line_{line['key']}"] = src
             entries[f"line_{line['key']}"] = [line["label"], "line", look, r, "line", ("x", "y")]
             curve_renderers.append(r)
         self._curve_renderers = {}
         for c in data["curves"]:
-            src = hl_src if c["key"] == self._highlight else _source(fig, dict(dt=dt, k=c["k"]), f"{key}:{c['key']}")
+            src = hl_src if c["key"] == self._highlight else source(dict(dt=dt, k=c["k"]), f"{key}:{c['key']}")
             look = dict(line_color=c["color"], line_width=c["width"], line_dash=c["dash"])
-            r = _add_glyph(fig, src, "Line", x="dt", y="k", name=c.get("name", c["label"]), **look)
+            r = glyph(src, "Line", x="dt", y="k", name=c.get("name", c["label"]), **look)
             self.sources[c["key"]] = src
             self._curve_renderers[c["key"]] = r
             curve_renderers.append(r)
@@ -247,7 +242,7 @@ class CurveFigure:
         if separate_legend:
             # the dashboard: the legend is a CheckboxGroup beside the plot (``legend``), no proxies
             self._legend_order = order
-            self.legend = _legend_checkboxes([entries[k][:4] for k in order], height, name=f"{key}:legend")
+            self.legend = _legend_checkboxes([entries[k][:4] for k in order], name=f"{key}:legend")
         else:
             # standalone (the report): an in-figure Legend of proxies (see _legend_item)
             self._legend_order = None
