@@ -13,6 +13,10 @@ Measured in one run, dashboard against a one-figure Panel app (one slider, one B
     a canvas is visible and an animation frame has been painted;
 (d) with ``--num-procs 2``: server CPU (all workers) per browser-like page load (GET /app, then a
     websocket session with the page's session id) and how often two workers built the session;
+(e) where a session's server CPU goes: the dashboard served in this process, N browser-like page loads
+    (GET /app, then the page's websocket session); thread time of the server's thread in building the
+    document (``Application.initialize_document``: the app code and Panel's Bokeh models) and in
+    serialising it for the websocket (``Document.to_json``), with the number of models sent;
 (c) updates per second one process sustains: N client sessions (no browsers) each set the V_y0 slider
     (then the mass slider) once per round, rounds ``--gap`` apart (longer than the dashboard's
     TEXT_DELAY_MS, so the deferred table/notes are included); the server's CPU time per processed
@@ -21,7 +25,7 @@ Measured in one run, dashboard against a one-figure Panel app (one slider, one B
 The dashboard is served by ``python -m dashboards.serving`` (the Host/Origin check included), the
 reference app by ``python -m panel serve``. Prints figures and ratios; no asserts.
 
-    python benchmarks/bench_sessions.py [--sessions 4] [--loads 3] [--clients 4] [--rounds 8]
+    python benchmarks/bench_sessions.py [--sessions 4] [--loads 3] [--clients 4] [--rounds 8] [--no-phases]
 """
 from __future__ import annotations
 
@@ -231,6 +235,74 @@ def page_loads_over_workers_single(proc, url, n):
     return statistics.median(totals), 0.0
 
 
+def server_phases(n):
+    """(e): median thread time [s] of the server's thread per page load in building and in serialising
+    the session's document, and the number of Bokeh models sent. Runs the dashboard's server in this
+    process (its IO loop in the main thread, the client in a thread)."""
+    import re
+    import threading
+    from collections import defaultdict
+
+    from bokeh.application.application import Application
+    from bokeh.client import pull_session
+    from bokeh.document import Document
+    from bokeh.util.token import get_session_id
+
+    from dashboards.serving import serve_dashboard
+
+    spent, models = defaultdict(list), []
+    originals = {}
+
+    def timed(owner, name, label):
+        orig = originals[(owner, name)] = getattr(owner, name)
+
+        def wrapper(*args, **kwargs):
+            t0 = time.thread_time()
+            try:
+                return orig(*args, **kwargs)
+            finally:
+                spent[label].append(time.thread_time() - t0)
+        setattr(owner, name, wrapper)
+
+    timed(Application, "initialize_document", "build")
+    timed(Document, "to_json", "serialise")
+    server = serve_dashboard(port=0, start=False)
+    url = f"http://127.0.0.1:{server.port}/app"
+    failure = []
+
+    def client():
+        try:
+            client_modules()
+            with urllib.request.urlopen(url, timeout=60) as resp:  # warm: imports, caches
+                resp.read()
+            time.sleep(0.5)
+            spent.clear()
+            for _ in range(n):
+                with urllib.request.urlopen(url, timeout=60) as resp:
+                    page = resp.read().decode()
+                token = re.search(r'"token":\s*"([^"]+)"', page).group(1)
+                session = pull_session(session_id=get_session_id(token), url=url)
+                models.append(len(session.document.models))
+                time.sleep(0.5)
+                session.close()
+        except Exception as exc:  # noqa: BLE001 - reported after the loop stops
+            failure.append(exc)
+        finally:
+            server.io_loop.add_callback(server.io_loop.stop)
+
+    threading.Thread(target=client, daemon=True).start()
+    try:
+        server.io_loop.start()
+    finally:
+        server.stop()
+        for (owner, name), orig in originals.items():
+            setattr(owner, name, orig)
+    if failure:
+        raise failure[0]
+    return (statistics.median(spent["build"]), statistics.median(spent["serialise"]),
+            statistics.median(models))
+
+
 def first_loads(urls, loads):
     """Median seconds from goto to the first plot painted, per (name -> (url, source name))."""
     from playwright.sync_api import sync_playwright
@@ -265,6 +337,7 @@ def main(argv=None):
     ap.add_argument("--gap", type=float, default=0.35, help="seconds between rounds (> TEXT_DELAY_MS)")
     ap.add_argument("--no-browser", action="store_true", help="skip (b)")
     ap.add_argument("--page-loads", type=int, default=6, help="page loads on the --num-procs 2 server (d)")
+    ap.add_argument("--no-phases", action="store_true", help="skip (e)")
     args = ap.parse_args(argv)
     import psutil
 
@@ -341,6 +414,11 @@ def main(argv=None):
     print("Browser-like page load (GET /app + its websocket session), server CPU summed over processes:")
     print(f"  one process {one_load:.3f} s; --num-procs 2: {multi_load:.3f} s (median of {args.page_loads}), "
           f"session built twice in {100 * multi_double:.0f}% of loads")
+    if not args.no_phases:
+        build_s, serialise_s, n_models = server_phases(max(3, args.sessions))
+        print(f"Server thread time per page load (dashboard served in this process, median of {max(3, args.sessions)}):")
+        print(f"  building the document {build_s:.3f} s + serialising it for the websocket {serialise_s:.3f} s "
+              f"= {build_s + serialise_s:.3f} s; {n_models:.0f} Bokeh models sent")
     print(f"(run took {time.monotonic() - t_start:.0f} s)")
     return 0
 
