@@ -103,8 +103,8 @@ class LayoutMixin:
                           dashboard=True)
         self.figures[fam.key] = fig
         p[fam.key] = pn.pane.Bokeh(fig.figure, sizing_mode="stretch_width")
-        if getattr(fig, "legend_figure", None) is not None:
-            p[f"legend_{fam.key}"] = pn.pane.Bokeh(fig.legend_figure, width=fig.legend_figure.width, margin=0)
+        if getattr(fig, "legend", None) is not None:
+            p[f"legend_{fam.key}"] = pn.pane.Bokeh(fig.legend, width=fig.legend.width, margin=0)
         p[f"notes_{fam.key}"] = _html(f"rv-notes-{fam.key}")
         if fam.variant_note:
             p[f"variant_note_{fam.key}"] = pn.pane.Alert("", alert_type="warning", sizing_mode="stretch_width",
@@ -181,7 +181,7 @@ class LayoutMixin:
         return pn.Row(sidebar, main, sizing_mode="stretch_width", css_classes=["rv-dashboard"])
 
     def _tab_contents(self, views):
-        w, p = self.widgets, self.panes
+        p = self.panes
         if views == ("compare",):
             return self._compare_tab()
         if views == ("paper",):
@@ -190,7 +190,7 @@ class LayoutMixin:
             return self.uncertainty_view
         if not views:
             return self._equations()
-        return pn.Column(*[pn.Column(self.view(v), w[f"csv_{v}"], sizing_mode="stretch_width") for v in views],
+        return pn.Column(*[pn.Column(self.view(v), self._csv_widget(v), sizing_mode="stretch_width") for v in views],
                          sizing_mode="stretch_width")
 
     def _ensure_tab(self, index):
