@@ -27,9 +27,9 @@ import time
 import urllib.request
 from urllib.parse import urlsplit
 
-__all__ = ["LOCAL_HOSTNAMES", "DEVELOPER_CHECKS", "skip_developer_checks", "HostCheck", "install_host_check", "serve_dashboard", "free_port", "wait_for",
-           "panel_serve_command", "wait_until_serving", "check_num_procs", "stop_server", "PID_HEADER", "PID_HEADER_ENV",
-           "quiet_closed_connections"]
+__all__ = ["LOCAL_HOSTNAMES", "DEVELOPER_CHECKS", "skip_developer_checks", "HostCheck", "install_host_check",
+           "serve_dashboard", "free_port", "wait_for", "panel_serve_command", "wait_until_serving", "check_num_procs",
+           "stop_server", "PID_HEADER", "PID_HEADER_ENV", "quiet_closed_connections"]
 
 #: Response header naming the worker process's PID, added only when the environment variable
 #: :data:`PID_HEADER_ENV` is "1" (the multi-process tests use it to see which worker answered).
