@@ -177,3 +177,36 @@ def test_short_of_the_roof_is_certainly_a_negative_margin():
     energy = 0.5 * (b.roll_inertia + b.mass * radius**2) * omega**2
     barrier = b.mass * b.g * (b.corner_radius[CORNER_B] - b.pivot_height)
     assert np.any((energy < 1.5 * barrier) & (full.margin >= 0.0))
+
+
+def test_speed_of_a_landing_roll_is_the_inverse_of_the_flight():
+    """trip_margin_at_landing_roll(ψ(V)) gives back V and the margin of the full chain at V."""
+    from rollover.rollover_180.v2 import _lift_off_landmarks
+    b, *_ = _trip_flights(5000, seed=4)
+    _, v_trip = (np.asarray(x) for x in _lift_off_landmarks(b.track, b.cg_height, roll_inertia=b.roll_inertia,
+                                                            mass=b.mass, g=b.g, trip_height=b.trip_height))
+    v = v_trip * (1.0 + 1e-9) * np.random.default_rng(1).uniform(1.0, 2.0, v_trip.size)
+    roll = vc.trip_landing_roll(b, v)
+    ok = np.flatnonzero(np.isfinite(roll))
+    assert ok.size > 2000 and np.all(roll[ok] > 0.5 * math.pi)
+    margin, speed = vc.trip_margin_at_landing_roll(b.take(ok), roll[ok])
+    np.testing.assert_allclose(speed, v[ok], rtol=1e-14, atol=0)
+    np.testing.assert_allclose(margin, vc.margin_at(b.take(ok), v[ok]).margin, rtol=0, atol=1e-13)
+
+
+def test_v2_found_in_the_landing_roll_is_the_scalar_v2():
+    """The root sought in ψ (closed forms) is the scalar path's brentq root in V."""
+    from rollover.rollover_180 import critical_velocity_180
+    from rollover.rollover_180.vectorised import _root_in_landing_roll
+    b, *_ = _trip_flights(400, seed=12)
+    rigid = b.mass * (np.maximum(b.track / 2, 1.4) ** 2 + b.cg_height * (b.body_height - b.cg_height))
+    b = b.take(np.flatnonzero(b.roll_inertia < 0.98 * rigid)[:300])      # the rigid-body bound of the model
+    ref = np.array([critical_velocity_180(*(float(x[i]) for x in (b.track, b.cg_height, b.body_height)),
+                                          roll_inertia=float(b.roll_inertia[i]), mass=float(b.mass[i]),
+                                          g=float(b.g[i]), trip_height=float(b.trip_height[i]))
+                    for i in range(b.track.size)])
+    fin = np.isfinite(ref)
+    found = _root_in_landing_roll(b, ref * 0.98, ref * 1.02, fin)
+    solved = np.isfinite(found)
+    assert solved.sum() > 150
+    np.testing.assert_allclose(found[solved], ref[solved], rtol=1e-12, atol=0)

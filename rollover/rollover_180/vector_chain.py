@@ -28,13 +28,13 @@ from .equations import (
     _normal_force_quadratic, _pivot_cg_velocity, _pivot_energy_constant, _pivot_roll_rate, _rollover_margin,
     _trip_roll_rate,
 )
-from .certified_landing import certified_b_landing, released_corner_level_bound, short_of_the_roof
+from .certified_landing import certified_b_landing, flight_cases, released_corner_level_bound, short_of_the_roof
 from .flight import (
     _safe_step_search, corner_height_rate, emerge_bracket, released_corner_height, released_corner_terms, rising_step,
     local_safe_step, safe_step,
 )
 
-__all__ = ["BodyArrays", "margin_at", "trip_short_of_the_roof", "illinois", "chandrupatla", "k_section", "R_NONE", "R_SIDE", "R_PIVOT", "R_TRIP"]
+__all__ = ["BodyArrays", "margin_at", "trip_short_of_the_roof", "trip_landing_roll", "trip_margin_at_landing_roll", "illinois", "chandrupatla", "k_section", "R_NONE", "R_SIDE", "R_PIVOT", "R_TRIP"]
 
 #: Route codes (index into :data:`.vectorised.ROUTES`).
 R_NONE, R_SIDE, R_PIVOT, R_TRIP = 0, 1, 2, 3
@@ -372,6 +372,51 @@ def margin_at(b, v, want_dip=False):
     return _Margin(margin, settled, route, dip, a_below)
 
 
+def _trip_release(b, v):
+    """The release of an immediate lift-off at the trip at lateral speeds ``v`` [m/s] (eq 32, eqs 37/40 at
+    roll 0, as :func:`margin_at` computes it): (ω2 [rad/s], CG height [m], V_y, V_z [m/s])."""
+    radius, theta = b.corner_radius[CORNER_A], b.corner_angle_offset[CORNER_A]
+    omega = _trip_roll_rate(v, pivot_height=b.pivot_height, radius=radius, roll_inertia=b.roll_inertia,
+                            mass=b.mass)                                                          # eq (32)
+    v_y, v_z = _pivot_cg_velocity(omega, theta, radius)
+    return omega, radius * np.sin(theta), v_y, v_z
+
+
+def trip_landing_roll(b, v):
+    """Roll [rad] at which B lands after a lift-off at the trip at lateral speeds ``v`` [m/s] (at or above
+    the lift-off-at-trip speed), where :func:`.certified_landing.certified_b_landing` certifies it in a
+    case "above" (B the first to land, after roll 90°); NaN elsewhere."""
+    omega, cg_z, _, v_z = _trip_release(b, v)
+    roll0 = np.zeros(v.size)
+    above = flight_cases(b, cg_z, v_z, roll0, omega)[0]
+    t, ok = certified_b_landing(b, cg_z, v_z, roll0, omega)
+    return np.where(ok & above, omega * t, np.nan)
+
+
+def trip_margin_at_landing_roll(b, roll):
+    """(margin, V) of the lift-off at the trip whose flight lands B at ``roll`` [rad] (in (π/2, π]): the
+    lateral speed V [m/s] that lands it there, in closed form, and the margin of criterion (46) there.
+
+    After a release at the trip, z_B = z̃_B(ψ) − q ψ² with z̃_B(ψ) = H_p + (T/2) ψ − (T/2) sin ψ + W cos ψ
+    independent of the speed and q = g/(2ω²), ω = a V (eq 32 is linear in V) — see
+    :mod:`.certified_landing`. So B at the ground at roll ψ means q = z̃_B(ψ)/ψ², and the state there
+    (t = ψ/ω, V_z − g t, the same V_y) gives the plastic impact at B and the margin. Valid where ψ is the
+    *first* landing at that V (the caller checks it with :func:`trip_landing_roll`).
+    """
+    ones = np.ones(roll.size)
+    per_speed, cg_z, _, rate_z = _trip_release(b, ones)        # ω2 and V_z per m/s of V (both linear in V)
+    u, w = b.corner_u[CORNER_B], b.corner_w[CORNER_B]
+    sr, cr = np.sin(roll), np.cos(roll)
+    free = corner_height_rate(u, w, sr, cr, cg_z + (rate_z / per_speed) * roll, 0.0, 0.0)[0]   # z̃_B(ψ)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        omega = np.sqrt(0.5 * b.g * roll * roll / free)
+    speed = omega / per_speed
+    _, _, v_y, v_z = _trip_release(b, speed)
+    t = roll / omega
+    margin = _impact_margin(b, CORNER_B, sr, cr, v_y, v_z - b.g * t, omega)
+    return margin, speed
+
+
 def trip_short_of_the_roof(b, v):
     """Lateral speeds ``v`` [m/s] at or above the lift-off-at-trip speed whose margin of criterion (46) is
     certainly negative (:func:`.certified_landing.short_of_the_roof`), from the trip alone: the release
@@ -379,13 +424,10 @@ def trip_short_of_the_roof(b, v):
 
     Only the sign is certain; the bracket of the V2 search needs nothing more below the root.
     """
-    kw = dict(roll_inertia=b.roll_inertia, mass=b.mass)
+    omega, cg_z, _, v_z = _trip_release(b, v)
     radius = b.corner_radius[CORNER_A]
-    theta = b.corner_angle_offset[CORNER_A]
-    omega = _trip_roll_rate(v, pivot_height=b.pivot_height, radius=radius, **kw)                   # eq (32)
-    v_y, v_z = _pivot_cg_velocity(omega, theta, radius)
     energy = 0.5 * (b.roll_inertia + b.mass * radius * radius) * omega * omega
-    return short_of_the_roof(b, radius * np.sin(theta), v_z, omega, energy)
+    return short_of_the_roof(b, cg_z, v_z, omega, energy)
 
 
 def _pivot_a_then(b, roll, omega, first, route, want_dip):

@@ -43,7 +43,10 @@ from .constants import (
     V2_STATUS_REASONS,
 )
 from .equations import _side_landing_angular_momentum_factor
-from .vector_chain import _TAIL, R_SIDE, BodyArrays, chandrupatla, illinois, margin_at, trip_short_of_the_roof
+from .vector_chain import (
+    _TAIL, R_SIDE, BodyArrays, chandrupatla, illinois, margin_at, trip_landing_roll, trip_margin_at_landing_roll,
+    trip_short_of_the_roof,
+)
 
 __all__ = ["V2ArraySolution", "CHUNK", "PARALLEL_MIN", "SCALAR_BELOW", "check_workers", "chandrupatla", "ROUTES", "REASON_TEXTS", "V2_INVALID", "solve_v2_arrays",
            "margin_at", "illinois"]
@@ -216,6 +219,43 @@ def _settled_margin(b, v):
     return margin, settled
 
 
+def _root_in_landing_roll(b, lo, hi, at_trip):
+    """V2 [m/s] in the brackets [lo, hi] whose both ends (and so every speed between: the cases only get
+    easier as the speed rises) lift off at the trip and land on B after roll 90°, certified
+    (:func:`.vector_chain.trip_landing_roll`); NaN for the others (the search in V takes them).
+
+    The root is sought in the landing roll ψ instead of V: V(ψ) and the margin there are closed forms
+    (:func:`.vector_chain.trip_margin_at_landing_roll`), so no flight is searched per step. Accepted where
+    the flight at the root's V, searched again, lands at that ψ (the first landing), to 1e-9 rad.
+    """
+    out = np.full(lo.size, np.nan)
+    i = np.flatnonzero(at_trip)
+    if i.size == 0:
+        return out
+    bi = b.take(i) if i.size < lo.size else b
+    psi_lo, psi_hi = trip_landing_roll(bi, lo[i]), trip_landing_roll(bi, hi[i])
+    k = np.flatnonzero(np.isfinite(psi_lo) & np.isfinite(psi_hi) & (psi_lo < psi_hi))
+    if k.size == 0:
+        return out
+    bk = bi.take(k) if k.size < i.size else bi
+    f_lo = trip_margin_at_landing_roll(bk, psi_lo[k])[0]
+    f_hi = trip_margin_at_landing_roll(bk, psi_hi[k])[0]
+    good = (f_lo < 0.0) & (f_hi >= 0.0)
+    every = np.arange(k.size)
+
+    def margin(idx, x):
+        sub = bk if (idx.size == k.size and np.array_equal(idx, every)) else bk.take(idx)
+        return trip_margin_at_landing_roll(sub, x)[0], np.ones(idx.size, dtype=bool)
+    psi, ok = chandrupatla(margin, psi_lo[k], np.where(good, f_lo, -1.0), psi_hi[k], np.where(good, f_hi, 1.0),
+                           xtol=1e-15, rtol=4e-16)
+    speed = trip_margin_at_landing_roll(bk, psi)[1]
+    first_landing = np.abs(trip_landing_roll(bk, speed) - psi) <= 1e-9
+    inside = (speed >= lo[i][k]) & (speed <= hi[i][k])
+    accept = good & ok & first_landing & inside
+    out[i[k[accept]]] = speed[accept]
+    return out
+
+
 def _lift_off_bands(b, cvs, v_lift, v_trip, eps, growth, n_mid, limit_factor):
     """The scalar ``_v2_lift_off_bands`` for all elements: first sample with margin ≥ 0, then Illinois."""
     n = cvs.size
@@ -283,6 +323,10 @@ def _lift_off_bands(b, cvs, v_lift, v_trip, eps, growth, n_mid, limit_factor):
         f_lo[fix], ok = _settled_margin(b.take(fix), lo[fix])
         fallback[fix[~(ok & (f_lo[fix] < 0.0))]] = True       # (never seen: the certificate holds)
     need = np.flatnonzero(bracketed & ~first & ~fallback)
+    if need.size:
+        solved = _root_in_landing_roll(b.take(need), lo[need], hi[need], j[need] >= n_mid)
+        root[need] = np.where(np.isnan(solved), root[need], solved)
+        need = need[np.isnan(solved)]
     if need.size:
         bn = b.take(need)
 
