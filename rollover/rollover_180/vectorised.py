@@ -335,9 +335,9 @@ def _lift_off_bands(b, cvs, v_lift, v_trip, eps, growth, n_mid, limit_factor):
         def margin(idx, x):       # idx may repeat an element (k_section)
             whole = idx.size == need.size and np.array_equal(idx, every)
             return _settled_margin(bn if whole else bn.take(idx), x)
-        # the few brackets still open after 12 steps hold a jump of the margin: 32 points per call there
+        # the few brackets still open after 3 steps (at most 16) hold a jump of the margin: 32 points per call
         r, ok = chandrupatla(margin, lo[need], f_lo[need], hi[need], f_hi[need], xtol=1e-13, rtol=1e-13,
-                             tail=(12, _TAIL))
+                             tail=(3, 16))
         root[need] = r
         fallback[need[~ok]] = True
     done = np.flatnonzero(bracketed & ~fallback)
