@@ -101,10 +101,12 @@ def main():
           f"{(args.n_vec / c_vec) / (n_s / c_sc):.1f}x")
     if args.workers > 1:
         par, t_par, _ = timed(lambda: v2_arrays(cols, workers=args.workers), args.repeat)
-        same = np.array_equal(par.value, sol.value, equal_nan=True)
+        fin_p = np.isfinite(sol.value)
+        same = float(np.max(np.abs(par.value[fin_p] - sol.value[fin_p]) / sol.value[fin_p], initial=0.0))
         print(f"V2, the same {args.n_vec} vehicles in {args.workers} processes (workers={args.workers}, wall clock, "
               f"pool start included): {t_par:7.3f} s -> {args.n_vec / t_par:10.0f} vehicles/s, "
-              f"{(args.n_vec / t_par) / r_sc:.1f}x the scalar loop; same values: {same}")
+              f"{(args.n_vec / t_par) / r_sc:.1f}x the scalar loop; max relative difference to one process "
+              f"{same:.1e}, statuses equal: {np.array_equal(par.status, sol.status)}")
     routes, counts = np.unique(sol.route, return_counts=True)
     print("  routes: " + ", ".join(f"{r or 'none'}: {c}" for r, c in zip(routes, counts)))
 

@@ -260,17 +260,19 @@ def test_k_section_finishes_jumps_in_few_calls():
 
 
 def test_workers_give_the_same_numbers(monkeypatch):
-    """Chunks in two processes: the same values, statuses and reasons as in this process."""
+    """Chunks in two processes: the same statuses, routes and reasons as in this process, V2 to 1e-13."""
     import rollover.rollover_180.vectorised as vmod
     monkeypatch.setattr(vmod, "PARALLEL_MIN", 100)
     cols = random_vehicles(400, seed=21)
     kw = dict(roll_inertia=cols[3], mass=cols[4], g=G, trip_height=cols[5])
     one = critical_velocity_180_solution(*cols[:3], **kw)
     two = critical_velocity_180_solution(*cols[:3], workers=2, **kw)
-    np.testing.assert_array_equal(one.value, two.value)
+    # other chunks: a root on a jump of the margin may be finished differently, within the root tolerance
+    np.testing.assert_allclose(two.value, one.value, rtol=1e-13, atol=0)
     np.testing.assert_array_equal(one.status, two.status)
     np.testing.assert_array_equal(one.reason, two.reason)
-    np.testing.assert_array_equal(critical_velocity_180(*cols[:3], workers=-1, **kw), one.value)
+    np.testing.assert_array_equal(one.route, two.route)
+    np.testing.assert_allclose(critical_velocity_180(*cols[:3], workers=-1, **kw), one.value, rtol=1e-13, atol=0)
 
 
 @pytest.mark.parametrize("bad, error", [(0, ValueError), (2.0, TypeError), (True, TypeError), ("2", TypeError)])

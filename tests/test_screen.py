@@ -139,16 +139,17 @@ def test_screen_dataframe_equals_csv_path(vehicles, tmp_path):
 
 
 def test_workers_give_the_same_rows(vehicles, tmp_path, monkeypatch):
-    """``--workers 2`` (V2 in two processes): the same result file byte for byte."""
+    """``--workers 2`` (V2 in two processes): the same rows (numbers to the V2 root tolerance)."""
     import rollover.rollover_180.vectorised as vmod
     monkeypatch.setattr(vmod, "PARALLEL_MIN", 2)
     monkeypatch.setattr(vmod, "SCALAR_BELOW", 1)
     assert run_screen(_parse([str(vehicles), "-o", str(tmp_path / "one.csv")]), io.StringIO()) == 1
     assert run_screen(_parse([str(vehicles), "-o", str(tmp_path / "two.csv"), "--workers", "2"]),
                       io.StringIO()) == 1
-    assert (tmp_path / "one.csv").read_bytes() == (tmp_path / "two.csv").read_bytes()
+    pd.testing.assert_frame_equal(_read(tmp_path / "two.csv"), _read(tmp_path / "one.csv"), check_exact=False,
+                                  rtol=1e-13, atol=0)
     table = pd.read_csv(vehicles)
-    pd.testing.assert_frame_equal(screen(table, workers=2), screen(table), check_exact=True)
+    pd.testing.assert_frame_equal(screen(table, workers=2), screen(table), check_exact=False, rtol=1e-13, atol=0)
     for bad in ("0", "-2"):
         err = io.StringIO()
         assert run_screen(_parse([str(vehicles), "-o", str(tmp_path / "n.csv"), "--workers", bad]), err) == 2

@@ -275,7 +275,7 @@ def critical_velocity_180(track, cg_height, body_height, *, roll_inertia, mass, 
         Curb height h [m], < H_g: H_g → H_g − h, H → H − h about the curb edge, I_xx unchanged.
     workers : int, default 1
         Processes for array input (−1: one per CPU; as scipy's ``workers``): the chunks of the vectorised
-        chain run side by side, with the same numbers. Used from
+        chain run side by side, with the same results (V2 to the root tolerance, ~1e-13). Used from
         :data:`~.vectorised.PARALLEL_MIN` vehicles on; scalars ignore it.
 
     Returns

@@ -386,7 +386,7 @@ def solve_v2_arrays(track, cg_height, body_height, *, roll_inertia, mass, g, tri
 
     The engine of :func:`critical_velocity_180` / :func:`critical_velocity_180_solution` for array input.
     With ``workers`` > 1 and at least :data:`PARALLEL_MIN` vehicles the chunks run in that many processes
-    (the same function on each chunk, so the same numbers).
+    (the same function on each chunk: the same statuses and reasons, V2 to the root tolerance).
     """
     from .v2 import _NO_SIDE_ROLL, _V_LIMIT_FACTOR
     arrays, finite = _check_arrays((track, cg_height, body_height, roll_inertia, mass, g, trip_height))
