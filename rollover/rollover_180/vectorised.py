@@ -44,7 +44,7 @@ from .constants import (
 )
 from .equations import _side_landing_angular_momentum_factor
 from .vector_chain import (
-    _TAIL, R_SIDE, BodyArrays, chandrupatla, illinois, margin_at, trip_landing_roll, trip_margin_at_landing_roll,
+    R_SIDE, BodyArrays, chandrupatla, illinois, margin_at, trip_landing_roll, trip_margin_at_landing_roll,
     trip_short_of_the_roof,
 )
 
