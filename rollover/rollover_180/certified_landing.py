@@ -203,15 +203,16 @@ def flight_cases(b, cg_z, v_z, roll0, omega):
     return above, below, sunk
 
 
-def certified_b_landing(b, cg_z, v_z, roll0, omega):
+def certified_b_landing(b, cg_z, v_z, roll0, omega, cases=None):
     """Landing time [s] on B of the flights of :class:`.vector_chain.BodyArrays` ``b`` released from the
     pivot about A (as :func:`flight_cases`) where one of this module's cases holds and B lands by roll π.
+    ``cases``: the result of :func:`flight_cases` for these flights, when the caller has it already.
 
     Returns (t, ok); where ``ok`` is False the general search must decide (t is NaN there).
     """
     n = cg_z.size
     t_out, ok = np.full(n, np.nan), np.zeros(n, dtype=bool)
-    above, below, sunk = flight_cases(b, cg_z, v_z, roll0, omega)
+    above, below, sunk = flight_cases(b, cg_z, v_z, roll0, omega) if cases is None else cases
     u, w = b.corner_u[CORNER_B], b.corner_w[CORNER_B]
     for case in (above | below, sunk):
         i = np.flatnonzero(case)

@@ -250,9 +250,9 @@ def trip_landing_roll(b, v):
     case "above" (B the first to land, after roll 90°); NaN elsewhere."""
     omega, cg_z, _, v_z = _trip_release(b, v)
     roll0 = np.zeros(v.size)
-    above = flight_cases(b, cg_z, v_z, roll0, omega)[0]
-    t, ok = certified_b_landing(b, cg_z, v_z, roll0, omega)
-    return np.where(ok & above, omega * t, np.nan)
+    cases = flight_cases(b, cg_z, v_z, roll0, omega)
+    t, ok = certified_b_landing(b, cg_z, v_z, roll0, omega, cases)
+    return np.where(ok & cases[0], omega * t, np.nan)
 
 
 def trip_margin_at_landing_roll(b, roll):
