@@ -27,6 +27,8 @@ import time
 import urllib.request
 from urllib.parse import urlsplit
 
+from . import bokeh_defaults
+
 __all__ = ["LOCAL_HOSTNAMES", "DEVELOPER_CHECKS", "skip_developer_checks", "HostCheck", "install_host_check",
            "serve_dashboard", "free_port", "wait_for", "panel_serve_command", "wait_until_serving", "check_num_procs",
            "stop_server", "PID_HEADER", "PID_HEADER_ENV", "quiet_closed_connections"]
@@ -255,6 +257,7 @@ def serve_dashboard(port=5006, address="127.0.0.1", allowed_hosts=(), show=False
     """
     num_procs = check_num_procs(num_procs, show=show, start=start)
     skip_developer_checks()
+    bokeh_defaults.install()  # issue 14 item 10: a session's Bokeh defaults, worked out once per class
     import panel as pn
 
     from dashboards import create_dashboard
