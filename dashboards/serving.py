@@ -30,8 +30,9 @@ from urllib.parse import urlsplit
 from . import bokeh_defaults
 
 __all__ = ["LOCAL_HOSTNAMES", "DEVELOPER_CHECKS", "skip_developer_checks", "HostCheck", "install_host_check",
-           "serve_dashboard", "free_port", "wait_for", "panel_serve_command", "wait_until_serving", "check_num_procs",
-           "stop_server", "PID_HEADER", "PID_HEADER_ENV", "quiet_closed_connections"]
+           "serve_dashboard", "prepare_for_sessions", "GC_THRESHOLDS", "GC_TUNING_ENV", "free_port", "wait_for",
+           "panel_serve_command", "wait_until_serving", "check_num_procs", "stop_server", "PID_HEADER",
+           "PID_HEADER_ENV", "quiet_closed_connections"]
 
 #: Response header naming the worker process's PID, added only when the environment variable
 #: :data:`PID_HEADER_ENV` is "1" (the multi-process tests use it to see which worker answered).
@@ -222,6 +223,46 @@ def skip_developer_checks():
         settings.perform_error_diagnostics.set_value(False)
 
 
+#: Environment variable: "0" leaves Python's garbage collector as it is when serving.
+GC_TUNING_ENV = "ROLLOVER_GC_TUNING"
+#: The collector's thresholds while serving (Python's default: 700, 10, 10).
+GC_THRESHOLDS = (10_000, 10, 10)
+
+
+def prepare_for_sessions(build=None):
+    """Warm up the server process and tune its garbage collector before the first session.
+
+    1. ``build`` (a dashboard factory) is called once in a scratch document. The first student's
+       session then does not pay for first-time imports and caches.
+    2. ``gc.collect()`` then ``gc.freeze()``. What is alive now (modules, classes, caches: about a
+       quarter of a million objects) moves to the collector's permanent generation. A full collection during a
+       session then walks only the sessions' own objects. Before ``num_procs`` forks, it also keeps
+       the workers' copy-on-write pages shared (Python's ``gc.freeze`` documentation).
+    3. :data:`GC_THRESHOLDS`. A young-generation collection comes after 10,000 net allocations
+       instead of 700. A session's build allocates a few hundred thousand objects, most of them
+       alive until the session ends, so at 700 it ran ~50 young collections, each one promoting
+       objects that were going to stay anyway.
+
+    Steps 2 and 3 together took ~10 % off the server CPU of a new session here (issue 14 item 10;
+    docs/classroom.md). ``ROLLOVER_GC_TUNING=0`` skips them.
+    """
+    import gc
+
+    if build is not None:
+        from bokeh.document import Document
+        from panel.io.state import set_curdoc
+
+        doc = Document()
+        with set_curdoc(doc):
+            build().__panel__().get_root(doc)
+        del doc
+    if os.environ.get(GC_TUNING_ENV, "1") == "0":
+        return
+    gc.collect()
+    gc.freeze()
+    gc.set_threshold(*GC_THRESHOLDS)
+
+
 def serve_dashboard(port=5006, address="127.0.0.1", allowed_hosts=(), show=False, start=True, num_procs=1,
                     use_xheaders=False):
     """Serve one fresh dashboard per browser session at ``http://ADDRESS:PORT/app``.
@@ -240,7 +281,9 @@ def serve_dashboard(port=5006, address="127.0.0.1", allowed_hosts=(), show=False
     show : bool
         Open the page in a web browser.
     start : bool
-        Run the server's IO loop until interrupted; ``False`` returns the started, not-yet-looping server.
+        Run the server's IO loop until interrupted; ``False`` returns the started, not-yet-looping server
+        (for tests and benchmarks: it leaves the calling process's garbage collector alone, see
+        :func:`prepare_for_sessions`).
     num_procs : int
         Worker processes [-] (1 = this process; 0 = one per CPU core). More than one forks (POSIX only)
         after the listening socket is bound; every worker applies the Host/Origin check. Needs
@@ -261,6 +304,9 @@ def serve_dashboard(port=5006, address="127.0.0.1", allowed_hosts=(), show=False
     import panel as pn
 
     from dashboards import create_dashboard
+
+    if start:  # this process serves from here on (before num_procs forks: the workers share it)
+        prepare_for_sessions(create_dashboard)
 
     parent_pid = os.getpid()
     if num_procs != 1:

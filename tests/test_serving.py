@@ -308,3 +308,41 @@ def test_behind_a_reverse_proxy_on_https(tmp_path):
         assert _request(port, "/app", {"Host": f"{EVIL}", **fwd})[0] == 403
     finally:
         stop_server(proc)
+
+
+_PREPARED_SCRIPT = """
+import gc, json, sys
+sys.path.insert(0, sys.argv[1])
+from tornado.platform.asyncio import BaseAsyncIOLoop
+from dashboards import bokeh_defaults, serving
+
+BaseAsyncIOLoop.start = lambda self: None  # return instead of serving: what would the sessions find?
+default = gc.get_threshold()
+serving.serve_dashboard(port=0, start=sys.argv[2] == "1")
+print(json.dumps(dict(default=default, threshold=gc.get_threshold(), frozen=gc.get_freeze_count(),
+                      defaults_cached=bokeh_defaults.installed())))
+"""
+
+
+@pytest.mark.parametrize("start, env, tuned", [(True, {}, True), (False, {}, False),
+                                               (True, {"ROLLOVER_GC_TUNING": "0"}, False)])
+def test_a_serving_process_is_prepared_for_sessions(start, env, tuned):
+    """Issue 14 item 10: the process that serves (``start=True``: the CLI, the run script) warms up,
+    freezes what is alive at startup out of the collector's way and raises the young-generation
+    threshold; ``start=False`` (tests, benchmarks in their own process) leaves the collector alone.
+    Both cache Bokeh's property defaults (tests/test_bokeh_defaults.py)."""
+    import json
+
+    from dashboards.serving import GC_THRESHOLDS
+
+    run = subprocess.run([sys.executable, "-c", _PREPARED_SCRIPT, str(ROOT), "1" if start else "0"], cwd=ROOT,
+                         env=dict(os.environ, PYTHONPATH=str(ROOT), **env), capture_output=True, text=True,
+                         timeout=180)
+    assert run.returncode == 0, run.stderr[-3000:]
+    state = json.loads(run.stdout.strip().splitlines()[-1])
+    assert state["defaults_cached"] is True
+    if tuned:
+        assert tuple(state["threshold"]) == GC_THRESHOLDS != tuple(state["default"])
+        assert state["frozen"] > 100_000  # modules, classes, the warmed-up caches
+    else:
+        assert state["threshold"] == state["default"] and state["frozen"] == 0
