@@ -248,7 +248,8 @@ def server_phases(n):
     from bokeh.document import Document
     from bokeh.util.token import get_session_id
 
-    from dashboards.serving import serve_dashboard
+    from dashboards import create_dashboard
+    from dashboards.serving import prepare_for_sessions, serve_dashboard
 
     spent, models = defaultdict(list), []
     originals = {}
@@ -267,6 +268,7 @@ def server_phases(n):
     timed(Application, "initialize_document", "build")
     timed(Document, "to_json", "serialise")
     server = serve_dashboard(port=0, start=False)
+    prepare_for_sessions(create_dashboard)  # as serve_dashboard(start=True) does in a served process
     url = f"http://127.0.0.1:{server.port}/app"
     failure = []
 
