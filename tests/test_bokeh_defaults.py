@@ -148,7 +148,7 @@ _DOCUMENT_SCRIPT = textwrap.dedent("""
     with set_curdoc(doc):
         d = D.RolloverDashboard()
         doc.add_root(d.__panel__().get_root(doc))
-        d.scenario.lateral_speed = 30 / 3.6  # and an update's patch
+        d.scenario.lateral_speed = 30 / 3.6  # and after an update
         sys.stdout.write(json.dumps(doc.to_json(deferred=False), sort_keys=True))
 """)
 
