@@ -210,9 +210,15 @@ class RolloverDashboard(LayoutMixin, CompareMixin, UpdateMixin, pn.viewable.View
         ``key`` is a family key (:data:`dashboards.families.FAMILIES`) or ``"table"``. Notebooks embed
         these; in a notebook every view updates on every change (see :meth:`refresh`).
         """
-        p = self.panes
         if key == "table":
-            return p["table"]
+            return self.panes["table"]
+        if key == "uncertainty":
+            return self._view_parts(key)[0]
+        return pn.Column(*self._view_parts(key), sizing_mode="stretch_width")
+
+    def _view_parts(self, key):
+        """The objects :meth:`view` shows, in order (a tab holds them directly, with no Column of their own)."""
+        p = self.panes
         if key != "uncertainty" and key not in self.figures:
             self._build_family(FAM.family(key))
             self._update_view(key)
@@ -220,7 +226,7 @@ class RolloverDashboard(LayoutMixin, CompareMixin, UpdateMixin, pn.viewable.View
             self._uncertainty_embedded = self.uncertainty_view.active = True
             if self._stale.get("uncertainty"):
                 self._update_view("uncertainty")
-            return self.uncertainty_view
+            return [self.uncertainty_view]
         fam = FAM.family(key)
         parts = [p[f"variant_note_{key}"]] if fam.variant_note else []
         legend = p.get(f"legend_{key}")
@@ -228,7 +234,7 @@ class RolloverDashboard(LayoutMixin, CompareMixin, UpdateMixin, pn.viewable.View
         if isinstance(self.figures[key], F.MotionFigure):
             parts.append(self.widgets["player"])
         parts.append(p[f"notes_{key}"])
-        return pn.Column(*parts, sizing_mode="stretch_width")
+        return parts
 
     # ---- events -----------------------------------------------------------------------------
     def _on_model_change(self, *events):

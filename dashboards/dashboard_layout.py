@@ -20,6 +20,31 @@ from .sections import EQUATIONS
 from .uncertainty_view import UncertaintyView
 
 
+def _placed_when_shown(container, after, *panes):
+    """Put ``panes`` (messages, hidden at first) into ``container`` after ``after`` only when each is
+    first made visible, in the given order. A served session whose messages never show does not
+    build them (issue 14 item 10); once placed, a pane stays and hides and shows itself. (Not an
+    empty Column to hold them: Bokeh warns about an empty layout.)"""
+    rank = {id(q): r for r, q in enumerate(panes)}
+
+    def place(pane):
+        objects = list(container.objects)
+        i = next(k for k, o in enumerate(objects) if o is after) + 1
+        while i < len(objects) and rank.get(id(objects[i]), len(panes)) < rank[id(pane)]:
+            i += 1
+        objects.insert(i, pane)
+        container.objects = objects
+
+    def on_visible(event):
+        if event.new and all(o is not event.obj for o in container.objects):
+            place(event.obj)
+
+    for pane in panes:
+        if pane.visible:
+            place(pane)
+        pane.param.watch(on_visible, "visible")
+
+
 class LayoutMixin:
     """Builds the widgets, panes, figures and layout of :class:`~dashboards.dashboard.RolloverDashboard`."""
 
@@ -161,7 +186,7 @@ class LayoutMixin:
         for i, views in TAB_VIEWS.items():
             if self._lazy and i != 0:
                 placeholder = pn.Column(sizing_mode="stretch_width", min_height=300)
-                self._unbuilt_tabs[i] = (placeholder, lambda _v=views: self._tab_contents(_v))
+                self._unbuilt_tabs[i] = (placeholder, lambda _v=views: self._tab_items(_v))
                 contents.append(placeholder)
             else:
                 contents.append(self._tab_contents(views))
@@ -173,32 +198,37 @@ class LayoutMixin:
             '<div class="rv-header"><h1>Coach tripped rollover</h1><p>The models of Wu, Wang &amp; Chen, '
             '<i>Symmetry</i> 2024, 16, 543 — critical impact force (§2) and critical rollover speeds (§3), '
             'checked against their own equations.</p></div>', stylesheets=[CSS], sizing_mode="stretch_width")
+        top = pn.Row(header, p["report"], sizing_mode="stretch_width")
         main = pn.Column(
-            pn.Row(header, p["report"], sizing_mode="stretch_width"), p["input_message"], p["check"], p["url_check"],
-            pn.pane.HTML("<b>Critical speeds</b> (Table 2 of the paper beside ours)", margin=(0, 10)), p["table"],
+            top, pn.pane.HTML("<b>Critical speeds</b> (Table 2 of the paper beside ours)", margin=(0, 10)), p["table"],
             p["standards"], self.engine_view, tabs, sizing_mode="stretch_width", css_classes=["rv-main"],
         )
+        _placed_when_shown(main, top, p["input_message"], p["check"], p["url_check"])
         return pn.Row(sidebar, main, sizing_mode="stretch_width", css_classes=["rv-dashboard"])
 
     def _tab_contents(self, views):
+        return pn.Column(*self._tab_items(views), sizing_mode="stretch_width")
+
+    def _tab_items(self, views):
+        """What one tab shows, in order: its Column holds them directly (each layout level is a Panel
+        object and a Bokeh model more per session, issue 14 item 10)."""
         p = self.panes
         if views == ("compare",):
-            return self._compare_tab()
+            return [self._compare_tab()]
         if views == ("paper",):
-            return pn.Column(p["paper_check"], sizing_mode="stretch_width")
+            return [p["paper_check"]]
         if views == ("uncertainty",):
-            return self.uncertainty_view
+            return [self.uncertainty_view]
         if not views:
-            return self._equations()
-        return pn.Column(*[pn.Column(self.view(v), self._csv_widget(v), sizing_mode="stretch_width") for v in views],
-                         sizing_mode="stretch_width")
+            return [self._equations()]
+        return [part for v in views for part in (*self._view_parts(v), self._csv_widget(v))]
 
     def _ensure_tab(self, index):
         """Build a tab's contents on its first view (server sessions; see ``_lazy``)."""
         entry = self._unbuilt_tabs.pop(index, None)
         if entry is not None:
             placeholder, build = entry
-            placeholder.objects = [build()]
+            placeholder.objects = build()
             placeholder.min_height = None
 
     def _equations(self):

@@ -157,8 +157,10 @@ class EngineCheckView(pn.viewable.Viewer):
         self.spinner = pn.indicators.LoadingSpinner(value=False, visible=False, size=22, css_classes=["rv-engine-spin"])
         self.stage_pane = pn.pane.HTML("", css_classes=["rv-engine-stage"], margin=(5, 10))
         self.table = pn.pane.HTML("", sizing_mode="stretch_width", css_classes=["rv-engine-table"])
-        self._layout = pn.Column(pn.Row(self.button, self.spinner, self.stage_pane), self.table,
-                                 sizing_mode="stretch_width", css_classes=["rv-engine"])
+        # the spinner, the stage and the table join the layout when there is something to show: a
+        # served session that never runs the check does not build them (issue 14 item 10)
+        self._row = pn.Row(self.button)
+        self._layout = pn.Column(self._row, sizing_mode="stretch_width", css_classes=["rv-engine"])
         self.scenario.coach.param.watch(self._on_vehicle, list(COACH_PARAMETERS))
 
     def __panel__(self):
@@ -208,7 +210,13 @@ class EngineCheckView(pn.viewable.Viewer):
         """Block until the running check has finished (tests, scripts). True if it finished."""
         return self._done.wait(timeout)
 
+    def _reveal(self):
+        if len(self._row.objects) == 1:
+            self._row.extend([self.spinner, self.stage_pane])
+            self._layout.append(self.table)
+
     def _apply(self, status=None, stage=None, result=None, signature=None):
+        self._reveal()
         if status is not None:
             self.status = status
         if stage is not None:

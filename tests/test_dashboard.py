@@ -453,12 +453,14 @@ def test_served_first_document_stays_small(monkeypatch):
     """Issue 14 item 10: a session's server CPU and the page's first load grow with the number of Bokeh
     models in its first document. Before: 381 models, 150 of them a legend figure of 12 proxy renderers
     (each proxy a renderer, three glyphs, a source with its selection, a view, a CustomJS) and 24 more
-    from explicit nonselection/muted glyphs; after: 188 (a CheckboxGroup legend, one glyph per renderer,
-    one selection policy and one index filter shared by the figure's sources and views)."""
+    from explicit nonselection/muted glyphs; then 188 (a CheckboxGroup legend, one glyph per renderer,
+    one selection policy and one index filter shared by the figure's sources and views); now 180 (a
+    tab's views without Columns of their own, hidden messages and the engine check's result panes
+    built when first shown)."""
     from bokeh.models import CheckboxGroup, GlyphRenderer, Plot
 
     d, doc = _served_first_document(monkeypatch)
-    assert len(doc.models) <= 195
+    assert len(doc.models) <= 184
     plots = [m for m in doc.models if isinstance(m, Plot)]
     assert [p.name for p in plots] == ["obstacle_vy0"]  # no legend figure beside the plot
     fig = d.figures["obstacle_vy0"]
@@ -470,6 +472,34 @@ def test_served_first_document_stays_small(monkeypatch):
     legend = d.panes["legend_obstacle_vy0"].object
     assert isinstance(legend, CheckboxGroup) and doc.get_model_by_id(legend.id) is legend
     assert legend.active == list(range(len(legend.labels)))
+
+
+def test_messages_and_engine_results_are_built_when_first_shown(monkeypatch):
+    """Issue 14 item 10: the served first document carries no hidden message pane and no empty engine
+    result; each one joins the page, in its place, when it first has something to show."""
+    d, doc = _served_first_document(monkeypatch)
+
+    def classes():
+        return {c for m in doc.models for c in (getattr(m, "css_classes", None) or [])}
+
+    later = {"rv-input-message", "rv-check", "rv-url-check", "rv-engine-stage", "rv-engine-table"}
+    assert not later & classes()
+    d._show_input_message("Lateral speed V_y0 [km/h]: must be at most 60, not 500")
+    assert "rv-input-message" in classes() and not {"rv-check", "rv-url-check"} & classes()
+    main = d._layout.objects[1]
+
+    def shown():  # the main column's second to fourth objects, by pane key
+        keys = {id(v): k for k, v in d.panes.items()}
+        return [keys.get(id(o)) for o in main.objects[1:4]]
+
+    d.panes["url_check"].visible = True
+    assert shown()[:2] == ["input_message", "url_check"]  # in the page's order, under the header
+    d.panes["check"].visible = True
+    assert shown() == ["input_message", "check", "url_check"]
+    d._show_input_message("")
+    assert d.panes["input_message"].visible is False and shown() == ["input_message", "check", "url_check"]
+    d.engine_view._apply(status="running", stage="starting…")
+    assert {"rv-engine-stage", "rv-engine-table"} <= classes()
 
 
 def test_served_first_document_passes_bokehs_integrity_check(monkeypatch):

@@ -98,7 +98,8 @@ def test_a_link_restores_the_sliders_tab_and_compared_vehicles(open_page):
     assert p.slider("lateral_speed") == pytest.approx(18.0)  # 5 m/s in km/h
     assert p.slider("k1") == pytest.approx(0.5)
     p.wait(lambda: p.source("obstacle_hg:current") is not None, "the H_g tab is not the one shown")
-    assert p.model("rv-url-check")["visible"] is False
+    # no warning about the address: its pane is not even in the page until one is shown
+    assert (p.model("rv-url-check") or {"visible": False})["visible"] is False
     assert p.query()["compare"] == ["current", BUS]
 
 
