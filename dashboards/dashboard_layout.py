@@ -170,9 +170,11 @@ class LayoutMixin:
         w, p, n = self.widgets, self.panes, self._notes
         card = dict(sizing_mode="stretch_width", margin=(4, 4), header_background="#f3f5f8")
         label = lambda text: pn.pane.HTML(f"<b>{html.escape(text)}</b>", margin=(0, 10))  # noqa: E731
+        files = pn.Row(w["vehicle_download"], w["vehicle_upload"])
+        vehicle = pn.Card(w["preset"], n["preset"], w["reset"], files, p["vehicle_notes"], title="Vehicle", **card)
+        _placed_when_shown(vehicle, files, p["vehicle_message"])
         sidebar = pn.Column(
-            pn.Card(w["preset"], n["preset"], w["reset"], pn.Row(w["vehicle_download"], w["vehicle_upload"]),
-                    p["vehicle_message"], p["vehicle_notes"], title="Vehicle", **card),
+            vehicle,
             pn.Card(w["mass"], n["mass"], w["track"], w["cg_height"], w["body_height"], n["body_height"],
                     w["trip_height"], n["trip_height"], title="Geometry and mass", **card),
             pn.Card(label(self.coach.param.inertia_source.label), w["inertia_source"], n["inertia"],

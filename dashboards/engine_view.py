@@ -159,8 +159,7 @@ class EngineCheckView(pn.viewable.Viewer):
         self.table = pn.pane.HTML("", sizing_mode="stretch_width", css_classes=["rv-engine-table"])
         # the spinner, the stage and the table join the layout when there is something to show: a
         # served session that never runs the check does not build them (issue 14 item 10)
-        self._row = pn.Row(self.button)
-        self._layout = pn.Column(self._row, sizing_mode="stretch_width", css_classes=["rv-engine"])
+        self._layout = pn.Column(self.button, sizing_mode="stretch_width", css_classes=["rv-engine"])
         self.scenario.coach.param.watch(self._on_vehicle, list(COACH_PARAMETERS))
 
     def __panel__(self):
@@ -211,9 +210,8 @@ class EngineCheckView(pn.viewable.Viewer):
         return self._done.wait(timeout)
 
     def _reveal(self):
-        if len(self._row.objects) == 1:
-            self._row.extend([self.spinner, self.stage_pane])
-            self._layout.append(self.table)
+        if len(self._layout.objects) == 1:  # the button alone
+            self._layout.objects = [pn.Row(self.button, self.spinner, self.stage_pane), self.table]
 
     def _apply(self, status=None, stage=None, result=None, signature=None):
         self._reveal()

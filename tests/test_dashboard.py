@@ -454,13 +454,13 @@ def test_served_first_document_stays_small(monkeypatch):
     models in its first document. Before: 381 models, 150 of them a legend figure of 12 proxy renderers
     (each proxy a renderer, three glyphs, a source with its selection, a view, a CustomJS) and 24 more
     from explicit nonselection/muted glyphs; then 188 (a CheckboxGroup legend, one glyph per renderer,
-    one selection policy and one index filter shared by the figure's sources and views); now 180 (a
+    one selection policy and one index filter shared by the figure's sources and views); now 176 (a
     tab's views without Columns of their own, hidden messages and the engine check's result panes
     built when first shown)."""
     from bokeh.models import CheckboxGroup, GlyphRenderer, Plot
 
     d, doc = _served_first_document(monkeypatch)
-    assert len(doc.models) <= 184
+    assert len(doc.models) <= 180
     plots = [m for m in doc.models if isinstance(m, Plot)]
     assert [p.name for p in plots] == ["obstacle_vy0"]  # no legend figure beside the plot
     fig = d.figures["obstacle_vy0"]
@@ -482,7 +482,8 @@ def test_messages_and_engine_results_are_built_when_first_shown(monkeypatch):
     def classes():
         return {c for m in doc.models for c in (getattr(m, "css_classes", None) or [])}
 
-    later = {"rv-input-message", "rv-check", "rv-url-check", "rv-engine-stage", "rv-engine-table"}
+    later = {"rv-input-message", "rv-check", "rv-url-check", "rv-vehicle-message", "rv-engine-stage",
+             "rv-engine-table"}
     assert not later & classes()
     d._show_input_message("Lateral speed V_y0 [km/h]: must be at most 60, not 500")
     assert "rv-input-message" in classes() and not {"rv-check", "rv-url-check"} & classes()
@@ -500,6 +501,11 @@ def test_messages_and_engine_results_are_built_when_first_shown(monkeypatch):
     assert d.panes["input_message"].visible is False and shown() == ["input_message", "check", "url_check"]
     d.engine_view._apply(status="running", stage="starting…")
     assert {"rv-engine-stage", "rv-engine-table"} <= classes()
+    d.show_vehicle_message("Cannot read this vehicle file")
+    card = d._layout.objects[0].objects[0]
+    files = next(i for i, o in enumerate(card.objects) if o is d.widgets["vehicle_download"] or
+                 d.widgets["vehicle_download"] in getattr(o, "objects", []))
+    assert card.objects[files + 1] is d.panes["vehicle_message"] and "rv-vehicle-message" in classes()
 
 
 def test_served_first_document_passes_bokehs_integrity_check(monkeypatch):
