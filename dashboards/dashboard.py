@@ -13,7 +13,8 @@ Chromium without a GPU, where every visible Bokeh figure costs ~20 ms of repaint
 - one figure family per tab, and the tabs are dynamic (the browser holds only the shown tab);
   hidden views are marked stale and recomputed when their tab is opened; in a server session the
   other tabs (their figures, the Compare figure, the KaTeX equations) are not even built until their
-  first view, so a new session costs what its first tab shows (issue 14 item 10);
+  first view, so a new session costs what its first tab shows (issue 14 item 10); hidden messages
+  and the engine check's results join the page when first shown;
 - the legends are CheckboxGroups beside the plots that no update touches (BokehJS rebuilds a Legend
   whenever anything its items reference changes; the toggle finds its renderers by tag), one Bokeh
   model each where a legend figure of proxy renderers was ~150 (issue 14 item 10);

@@ -13,6 +13,11 @@ re-resolves that name to 127.0.0.1 and talks to the server as a "same-origin" cl
 ``panel serve --num-procs``) sharing one listening socket; each worker installs the same check before
 its event loop runs. See docs/classroom.md for what that buys and costs (a page's HTTP request and
 its websocket may land on different workers, and then the session is built twice).
+
+A serving process is also made cheaper per session (issue 14 item 10): Bokeh's per-session
+developer checks are off (:func:`skip_developer_checks`), Bokeh's property defaults are worked out
+once per model class (:mod:`dashboards.bokeh_defaults`), and the garbage collector is warmed up,
+frozen and given a higher young-generation threshold (:func:`prepare_for_sessions`).
 """
 from __future__ import annotations
 
