@@ -20,6 +20,9 @@ import pytest
 from dashboards import bokeh_defaults as BD
 
 ROOT = Path(__file__).resolve().parent.parent
+#: The cache patches only the Bokeh versions it was tested on; elsewhere there is nothing to test.
+needs_supported_bokeh = pytest.mark.skipif(not BD.supported(),
+                                           reason="dashboards.bokeh_defaults patches Bokeh 3.x before 3.10 only")
 
 
 @pytest.fixture
@@ -74,8 +77,9 @@ def _defaults(cls):
     return out
 
 
+@needs_supported_bokeh
 def test_every_model_class_has_bokehs_own_defaults(bokeh_as_shipped):
-    """All ~550 registered classes, every property: the same default, equally fresh or shared, and the
+    """All ~530 registered classes, every property: the same default, equally fresh or shared, and the
     same overridden defaults per class."""
     classes = _all_model_classes()
     assert len(classes) > 300
@@ -88,6 +92,7 @@ def test_every_model_class_has_bokehs_own_defaults(bokeh_as_shipped):
             assert dict(cls._overridden_defaults()) == overridden[cls], cls
 
 
+@needs_supported_bokeh
 def test_mutable_defaults_stay_fresh_for_every_model(bokeh_as_shipped):
     from bokeh.models import ColumnDataSource, Row, Spacer
     from bokeh.plotting import figure
@@ -105,6 +110,7 @@ def test_mutable_defaults_stay_fresh_for_every_model(bokeh_as_shipped):
         assert figure().title.text == ""
 
 
+@needs_supported_bokeh
 def test_each_default_is_prepared_once_per_class(bokeh_as_shipped, monkeypatch):
     """Without the cache every figure works its defaults out again (the second figure as often as the
     first); with it the second figure works out only what is made fresh (lists, models, factories)."""
@@ -153,6 +159,7 @@ _DOCUMENT_SCRIPT = textwrap.dedent("""
 """)
 
 
+@needs_supported_bokeh
 def test_served_document_is_the_same_with_and_without():
     """Two fresh processes build the served first document (ids come from one counter, so they match)."""
     env = dict(os.environ, PYTHONPATH=str(ROOT))
@@ -172,6 +179,7 @@ def test_only_tested_bokeh_versions_are_patched(version, ok):
     assert BD.supported(version) is ok
 
 
+@needs_supported_bokeh
 def test_environment_can_keep_bokeh_as_shipped(bokeh_as_shipped, monkeypatch):
     from bokeh.core.property.bases import Property
 

@@ -320,7 +320,7 @@ BaseAsyncIOLoop.start = lambda self: None  # return instead of serving: what wou
 default = gc.get_threshold()
 serving.serve_dashboard(port=0, start=sys.argv[2] == "1")
 print(json.dumps(dict(default=default, threshold=gc.get_threshold(), frozen=gc.get_freeze_count(),
-                      defaults_cached=bokeh_defaults.installed())))
+                      defaults_cached=bokeh_defaults.installed(), supported=bokeh_defaults.supported())))
 """
 
 
@@ -340,7 +340,7 @@ def test_a_serving_process_is_prepared_for_sessions(start, env, tuned):
                          timeout=180)
     assert run.returncode == 0, run.stderr[-3000:]
     state = json.loads(run.stdout.strip().splitlines()[-1])
-    assert state["defaults_cached"] is True
+    assert state["defaults_cached"] is state["supported"]  # on every Bokeh it was tested on
     if tuned:
         assert tuple(state["threshold"]) == GC_THRESHOLDS != tuple(state["default"])
         assert state["frozen"] > 100_000  # modules, classes, the warmed-up caches
