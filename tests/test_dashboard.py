@@ -409,7 +409,7 @@ def test_zero_moment_line_follows_the_impact_height():
 
 
 # ---- a server session builds its first tab only (issue 14 item 10) --------------------------------
-def test_server_session_builds_the_first_tab_and_the_rest_on_first_view(monkeypatch):
+def _served_first_document(monkeypatch):
     from bokeh.document import Document
     from panel.io.state import set_curdoc
 
@@ -420,6 +420,16 @@ def test_server_session_builds_the_first_tab_and_the_rest_on_first_view(monkeypa
     with set_curdoc(doc):
         d = D.RolloverDashboard()
         doc.add_root(d.__panel__().get_root(doc))
+    return d, doc
+
+
+def test_server_session_builds_the_first_tab_and_the_rest_on_first_view(monkeypatch):
+    from panel.io.state import set_curdoc
+
+    import dashboards.dashboard as D
+
+    d, doc = _served_first_document(monkeypatch)
+    with set_curdoc(doc):
         assert set(d.figures) == set(D.TAB_VIEWS[0])  # only the first tab's families
         assert d.compare_figure is None and not any("katex" in type(m).__name__.lower() for m in doc.models)
         assert d.panes["table"].object  # the table is there at once, not a moment later
@@ -433,20 +443,6 @@ def test_server_session_builds_the_first_tab_and_the_rest_on_first_view(monkeypa
         d.log_x = False  # built figures switch, the others are built with the current axis
         d.tabs.active = D.TAB_NAMES.index("Equations")
         assert any(type(m).__name__ == "KaTeX" for m in doc.models)
-
-
-def _served_first_document(monkeypatch):
-    from bokeh.document import Document
-    from panel.io.state import set_curdoc
-
-    import dashboards.dashboard as D
-
-    monkeypatch.setattr(D, "_in_server", lambda: True)
-    doc = Document()
-    with set_curdoc(doc):
-        d = D.RolloverDashboard()
-        doc.add_root(d.__panel__().get_root(doc))
-    return d, doc
 
 
 def test_served_first_document_stays_small(monkeypatch):
