@@ -3,7 +3,7 @@
 # Installs Debian's Chromium (browser tests drive it through Playwright's Python package; Playwright's
 # own browser download is not used), creates .venv, installs the project with its [test] extra and
 # axe-core (npm) for the accessibility tests.
-# Extra arguments go to pytest, e.g. `bash scripts/test.sh -m "not browser"`.
+# Extra arguments go to pytest, e.g. `bash scripts/test.sh -m "not browser"` (see the two passes below).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -35,5 +35,35 @@ if [ ! -f .cache/axe/node_modules/axe-core/axe.min.js ]; then
   npm install --no-save --no-audit --no-fund --prefix .cache/axe axe-core@4 >/dev/null
 fi
 
-echo "== running the tests"
-exec .venv/bin/python -m pytest "$@"
+# The suite runs in two passes: the non-browser tests spread over ROLLOVER_TEST_WORKERS processes
+# (pytest-xdist, default 2; each test file stays in one process, so its module fixtures are built once),
+# then the browser tests in one process (they share one Chromium and their timings need the machine).
+# A marker expression given with -m EXPR narrows both passes; a pass that selects no test is skipped.
+workers=${ROLLOVER_TEST_WORKERS:-2}
+args=() marker=""
+while [ $# -gt 0 ]; do
+  case "$1" in
+    -m) marker=$2; shift 2 ;;
+    -m=*) marker=${1#-m=}; shift ;;
+    -m*) marker=${1#-m}; shift ;;
+    *) args+=("$1"); shift ;;
+  esac
+done
+both() { [ -n "$marker" ] && echo "($marker) and $1" || echo "$1"; }
+
+run_pass() {  # run_pass NAME MARKER [PYTEST OPTIONS...]; sets $selected when the pass ran tests
+  local name=$1 expr=$2 status=0
+  shift 2
+  echo "== running the $name tests"
+  .venv/bin/python -m pytest -m "$expr" "$@" ${args[@]+"${args[@]}"} || status=$?
+  if [ "$status" -eq 5 ]; then echo "   (none selected)"; return 0; fi  # 5: pytest collected no test
+  selected=1
+  return "$status"
+}
+
+status=0 selected=0 xdist=()
+[ "$workers" != 0 ] && xdist=(-n "$workers" --dist loadfile)
+run_pass non-browser "$(both "not browser")" ${xdist[@]+"${xdist[@]}"} || status=$?
+run_pass browser "$(both browser)" || status=$?
+[ "$status" -eq 0 ] && [ "$selected" -eq 0 ] && status=5  # neither pass selected a test
+exit "$status"
