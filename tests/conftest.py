@@ -71,7 +71,9 @@ def server(tmp_path_factory):
                                 stderr=subprocess.STDOUT)
     base = f"http://127.0.0.1:{port}"
     try:
-        wait_until_serving(f"{base}/app", proc, describe=lambda: log.read_text()[-2000:])
+        # 180 s: the first page builds a whole dashboard, slow on a shared, loaded machine (it was > 60 s
+        # at a load average of 11 on 2 cores); a server that exits still fails at once
+        wait_until_serving(f"{base}/app", proc, timeout=180.0, describe=lambda: log.read_text()[-2000:])
         yield base, log
     finally:
         stop_server(proc)
