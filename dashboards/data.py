@@ -11,6 +11,7 @@ This module holds no physics: every number comes from :class:`rollover.Scenario`
 from __future__ import annotations
 
 import math
+from collections import OrderedDict
 
 import numpy as np
 
@@ -19,13 +20,15 @@ from rollover.geometry import static_stability_factor
 from rollover.domain import VALUE_STATUSES
 from rollover.notes import (HP_FAMILY_NOTE, coincidence_note, curve_note, events_note, no_v2_note, number,
                             obstacle_family_note, status_short, v2_at_body_height_note, v2_refused_note, variant_note)
+from rollover.scenario import COACH_PARAMETERS
 from rollover.rollover_180 import critical_velocity_180_solution, simulate_rollover
 from rollover.trip_energy import trip_energies
 from rollover.two_vehicle_impact import two_vehicle_zero_moment_force
 
 __all__ = [
     "obstacle_vy0_data", "obstacle_hg_data", "two_vehicle_data", "two_vehicle_hp_data", "v2_vs_h_data",
-    "motion_data", "critical_speed_data", "status_bands", "curve_notes", "FAMILY_COLORS", "CURRENT_COLOR",
+    "motion_data", "critical_speed_data", "critical_speed_rows", "outcome_now", "verdict_data",
+    "status_bands", "curve_notes", "FAMILY_COLORS", "CURRENT_COLOR",
 ]
 
 FAMILY_COLORS = ("#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd")
@@ -324,16 +327,58 @@ def motion_data(scenario, max_frames=240):
     return out
 
 
+#: How many sets of coach values (and V_y0s) :func:`critical_speed_rows` / :func:`outcome_now` remember per process.
+RESULT_CACHE_SIZE = 64
+_rows_cache = OrderedDict()  # coach values -> rows of Scenario.critical_speed_table()
+_outcome_cache = OrderedDict()  # (coach values, V_y0 [m/s]) -> Outcome
+
+
+def _remember(cache, key, make):
+    try:
+        cache.move_to_end(key)
+        return cache[key]
+    except KeyError:
+        value = cache[key] = make()
+        if len(cache) > RESULT_CACHE_SIZE:
+            cache.popitem(last=False)
+        return value
+    except TypeError:  # a value that cannot be a key (never for a checked coach): no memo
+        return make()
+
+
+def _coach_key(coach):
+    return (type(coach),) + tuple(getattr(coach, k) for k in COACH_PARAMETERS)
+
+
+def critical_speed_rows(scenario):
+    """:meth:`Scenario.critical_speed_table`, worked out once per set of coach values in this process.
+
+    The table depends on the coach alone: a V_y0 step reuses it, the verdict and the table share it,
+    and a new session with the paper coach does not run the V2 search again. The rows are shared:
+    read them, never change them. A ``ValueError`` (values the model refuses) is raised each time, not kept.
+    """
+    return _remember(_rows_cache, _coach_key(scenario.coach), scenario.critical_speed_table)
+
+
+def outcome_now(scenario, rows=None):
+    """:meth:`Scenario.outcome` at the scenario's V_y0, once per (coach values, V_y0) in this process
+    (the verdict and the table show the same one)."""
+    rows = critical_speed_rows(scenario) if rows is None else rows
+    return _remember(_outcome_cache, (_coach_key(scenario.coach), float(scenario.lateral_speed)),
+                     lambda: scenario.outcome(rows=rows))
+
+
 def critical_speed_data(scenario):
     """The critical-speed table (rows of :meth:`Scenario.critical_speed_table`) and the outcome at V_y0.
 
-    Returns ``rows`` (list of dicts), ``outcome`` (a :class:`rollover.scenario.Outcome`, or None),
-    ``lateral_speed_kmh`` and ``error`` (None, or why the table cannot be computed).
+    Returns ``rows`` (list of dicts, shared: see :func:`critical_speed_rows`), ``outcome`` (a
+    :class:`rollover.scenario.Outcome`, or None), ``lateral_speed_kmh`` and ``error`` (None, or why the
+    table cannot be computed).
     """
     out = dict(rows=[], outcome=None, lateral_speed_kmh=float(to_kmh(scenario.lateral_speed)), error=None)
     try:
-        out["rows"] = scenario.critical_speed_table()
-        out["outcome"] = scenario.outcome(rows=out["rows"])
+        out["rows"] = critical_speed_rows(scenario)
+        out["outcome"] = outcome_now(scenario, out["rows"])
     except ValueError as exc:
         out["error"] = str(exc)
     return out
@@ -346,13 +391,16 @@ def verdict_data(scenario, rows=None):
     an error), ``cvs_kmh``, ``v2_kmh`` (NaN where not computed), ``top_kmh`` (the top of V_y0's
     range), ``energies`` (:func:`rollover.trip_energy.trip_energies` at V_y0; absent on an error) and
     ``error`` (None, or why there is no verdict). ``rows`` may pass an already computed
-    :meth:`Scenario.critical_speed_table`.
+    :meth:`Scenario.critical_speed_table` (by default :func:`critical_speed_rows`).
     """
     out = dict(lateral_speed_kmh=float(to_kmh(scenario.lateral_speed)), outcome=None, cvs_kmh=math.nan,
                v2_kmh=math.nan, top_kmh=float(to_kmh(scenario.param.lateral_speed.bounds[1])), error=None)
     try:
-        rows = scenario.critical_speed_table() if rows is None else rows
-        out["outcome"] = scenario.outcome(rows=rows).outcome
+        if rows is None:
+            rows = critical_speed_rows(scenario)
+            out["outcome"] = outcome_now(scenario, rows).outcome
+        else:
+            out["outcome"] = scenario.outcome(rows=rows).outcome
     except (ValueError, TypeError) as exc:
         out["error"] = str(exc)
         return out

@@ -94,14 +94,12 @@ class CrossSectionView(ScenarioView):
 class VerdictView(ScenarioView):
     """What the coach does at V_y0, in one sentence, with CVS and V2 and the speed bar.
 
-    The critical speeds are worked out once per set of coach values (a V_y0 step only runs the
-    outcome at the new speed).
+    The critical speeds come from :func:`dashboards.data.critical_speed_rows` (once per set of coach
+    values: a V_y0 step only runs the outcome at the new speed, shared with the table).
     """
 
     def __init__(self, **params):
         super().__init__(**params)
-        self._rows_key = None
-        self._rows = None
         self._pane = pn.pane.HTML("", stylesheets=[CSS], sizing_mode="stretch_width", css_classes=["rv-verdict-pane"],
                                   margin=(0, 8))
         self._render()
@@ -109,19 +107,8 @@ class VerdictView(ScenarioView):
     def __panel__(self):
         return self._pane
 
-    def _critical_rows(self):
-        c = self.scenario.coach
-        key = (id(c),) + tuple(getattr(c, k) for k in COACH_PARAMETERS)
-        if key != self._rows_key:
-            self._rows, self._rows_key = self.scenario.critical_speed_table(), key
-        return self._rows
-
     def text(self):
-        try:
-            rows = self._critical_rows()
-        except (ValueError, TypeError):  # verdict_data says why
-            self._rows_key, rows = None, None
-        return verdict_html(**verdict_data(self.scenario, rows))
+        return verdict_html(**verdict_data(self.scenario))
 
     def _render(self):
         text = self.text()

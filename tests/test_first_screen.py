@@ -107,3 +107,36 @@ def test_motion_label_never_says_minus_zero_degrees():
                                        phase=["a"] * 3, poly_y=[[0.0]] * 3, poly_z=[[0.0]] * 3))
     roll = frames["roll_deg"]
     assert roll.tolist() == [0.0, 0.0, -1.3] and not np.signbit(roll[:2]).any()
+
+
+def _count_calls(monkeypatch, owner, name):
+    calls = []
+    original = getattr(owner, name)
+
+    def counted(self, *args, **kwargs):
+        calls.append(name)
+        return original(self, *args, **kwargs)
+    monkeypatch.setattr(owner, name, counted)
+    return calls
+
+
+def test_verdict_and_table_share_one_critical_speed_table(monkeypatch):
+    """The table depends on the coach alone: a V_y0 step does not run the V2 search again, a change of
+    a coach value does (once for the verdict and the table together), and both show the same numbers."""
+    from dashboards.first_screen import VerdictView
+    from dashboards.tab_views import SpeedTableView
+
+    s = Scenario()
+    verdict, table = VerdictView(scenario=s), SpeedTableView(scenario=s)
+    table.update_text()
+    tables = _count_calls(monkeypatch, Scenario, "critical_speed_table")
+    outcomes = _count_calls(monkeypatch, Scenario, "outcome")
+    s.lateral_speed = float(from_kmh(31.0))
+    table.update_text()
+    assert tables == [] and len(outcomes) == 1
+    assert "At 31 km/h" in verdict._pane.object and "31 km/h" in table.table.object
+    s.coach.track = 2.31  # a value never used before in this process
+    table.update_text()
+    assert len(tables) == 1
+    cvs = Scenario(coach=Coach.paper(track=2.31)).critical_speeds()["CVS"]
+    assert speed_kmh_text(float(cvs * 3.6)) in verdict._pane.object and f"{cvs * 3.6:.2f}" in table.table.object
