@@ -16,6 +16,9 @@ hook                   what it touches                                          
                        ``PropertyDescriptor.has_unstable_default``
 ``notebook_cdn``       ``panel.io.notebook.diff``, ``panel.io.resources.CDN_DIST`` the stylesheets stay
                        and ``DIST_DIR`` (:mod:`dashboards.notebook`)               Panel's (from the CDN)
+``init_params``        ``Syncable._init_params`` (the properties of a new Bokeh    Panel's own (one
+                       model), replaced by one pass (:func:`install_init_params`)  ``_synced_params`` per
+                                                                                   parameter)
 ``host_check``         ``pn.config``'s process-wide values                         ``pn.config`` as it is;
                        (``_param__private``), the session request's Tornado        the Host header's port;
                        request (``_request``) and its socket                       the token's headers only
@@ -31,7 +34,7 @@ import warnings
 
 __all__ = ["TESTED", "version_tuple", "in_range", "hook_enabled",
            "wrap_process_events", "widget_models", "widget_properties", "mark_own_change", "guard_json_patches",
-           "bokeh_property_lookups", "replace_attribute",
+           "bokeh_property_lookups", "replace_attribute", "install_init_params", "uninstall_init_params",
            "panel_dist", "wrap_notebook_diff",
            "process_wide_config", "set_process_wide_config", "arrived_request", "listening_port",
            "tornado_application"]
@@ -42,6 +45,7 @@ TESTED = {
     "bokeh_defaults": ("bokeh", (3, 0), (3, 10)),  # Bokeh 3.10 reworked the defaults (bokeh/bokeh#15322)
     "notebook_cdn": ("panel", (1, 9), (1, 10)),
     "host_check": ("panel", (1, 9), (1, 10)),
+    "init_params": ("panel", (1, 9), (1, 10)),
 }
 _warned = set()
 
@@ -164,6 +168,51 @@ def set_bokeh_property_lookups(lookups):
 def property_default(prop):
     """A Bokeh property's declared default (a value, or a function making it)."""
     return prop._default
+
+
+# ---- a widget's first model properties in one pass (a serving speed-up) ---------------------------
+_panel_init_params = []  # Panel's own Syncable._init_params, while replaced
+
+
+def _init_params_one_pass(self):
+    """What Panel 1.9's ``Syncable._init_params`` returns (every synced parameter that is not None, in
+    parameter order), with ``_synced_params`` worked out once instead of once per parameter."""
+    synced = set(self._synced_params)
+    params = {}
+    for p in self.param:
+        if p in synced:
+            v = getattr(self, p)
+            if v is not None:
+                params[p] = v
+    return params
+
+
+def install_init_params():
+    """Replace ``Syncable._init_params`` by :func:`_init_params_one_pass` (same result).
+
+    Panel 1.9 rebuilds the list ``_synced_params`` (a pass over every parameter) for each parameter
+    of a widget or pane when it makes its Bokeh model: quadratic in the ~30–40 parameters of a
+    widget, ~15 % of the model build of a slider or a number box (measured here). Subclasses that
+    override ``_init_params`` and call ``super()`` get the one pass too. Returns True if installed
+    (now or before), False outside the tested Panel versions.
+    """
+    if _panel_init_params:
+        return True
+    if not hook_enabled("init_params"):
+        return False
+    from panel.reactive import Syncable
+
+    _panel_init_params.append(Syncable.__dict__["_init_params"])
+    Syncable._init_params = _init_params_one_pass
+    return True
+
+
+def uninstall_init_params():
+    """Put Panel's own ``Syncable._init_params`` back."""
+    if _panel_init_params:
+        from panel.reactive import Syncable
+
+        Syncable._init_params = _panel_init_params.pop()
 
 
 # ---- the notebook's stylesheets (dashboards.notebook) -------------------------------------------

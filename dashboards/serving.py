@@ -16,7 +16,8 @@ its websocket may land on different workers, and then the session is built twice
 
 A serving process is also made cheaper per session: Bokeh's per-session
 developer checks are off (:func:`skip_developer_checks`), Bokeh's property defaults are worked out
-once per model class (:mod:`dashboards.bokeh_defaults`), and the garbage collector is warmed up,
+once per model class (:mod:`dashboards.bokeh_defaults`), a Panel object's first model properties are
+worked out in one pass (:func:`dashboards.panel_compat.install_init_params`), and the garbage collector is warmed up,
 frozen and given a higher young-generation threshold (:func:`prepare_for_sessions`).
 """
 from __future__ import annotations
@@ -211,6 +212,7 @@ def serve_dashboard(port=5006, address="127.0.0.1", allowed_hosts=(), show=False
     num_procs = check_num_procs(num_procs, show=show, start=start)
     skip_developer_checks()
     bokeh_defaults.install()  # a session's Bokeh defaults, worked out once per class
+    compat.install_init_params()  # a Panel object's first model properties in one pass
     import panel as pn
 
     from dashboards import create_dashboard

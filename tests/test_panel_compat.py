@@ -15,7 +15,7 @@ ROOT = Path(__file__).resolve().parents[1]
 #: Private attributes of Panel, Bokeh and Tornado objects the project uses, and the public method it
 #: replaces on a document (all only in panel_compat).
 PRIVATE = {"_process_events", "_models", "_changing", "_process_param_change", "_param__private",
-           "_overridden_defaults", "_request", "_default", "_tornado", "apply_json_patch"}
+           "_overridden_defaults", "_request", "_default", "_tornado", "apply_json_patch", "_init_params"}
 
 
 def test_only_the_compat_module_touches_private_panel_and_bokeh_attributes():
@@ -66,6 +66,10 @@ def test_outside_the_tested_range_each_hook_warns_once_and_falls_back(untested):
         assert compat.bokeh_property_lookups() is None
     with pytest.warns(RuntimeWarning, match="notebook_cdn"):
         assert compat.wrap_notebook_diff(lambda original: original) is False
+    with pytest.warns(RuntimeWarning, match="init_params"):
+        assert compat.install_init_params() is False
+    from panel.reactive import Syncable
+    assert Syncable._init_params is not compat._init_params_one_pass
     with pytest.warns(RuntimeWarning, match="host_check"):
         assert compat.process_wide_config("sizing_mode") == pn.config.sizing_mode
         assert compat.arrived_request(type("R", (), {"_request": object()})()) is None
@@ -89,3 +93,52 @@ def test_a_guarded_widget_outside_the_range_keeps_panels_own_handling(untested):
         guard.add(widget, {"value": lambda v: "too big" if v > 60 else None})
     widget._process_events({"value": 30.0})  # Panel's own entry point, unguarded
     assert widget.value == 30.0 and shown == []
+
+
+def _panel_objects():
+    """A Panel object of every kind the dashboard builds, set up as it sets them up."""
+    from bokeh.models import Div
+
+    slider = pn.widgets.FloatSlider(label="mass [kg]", start=1, end=20, step=0.5, value=3, format="0.0",
+                                    css_classes=["rv-w-mass"], sizing_mode="stretch_width")
+    return [slider, pn.widgets.FloatInput(value=3.0, step=0.5, width=92, margin=(16, 6, 6, 0), css_classes=["b"]),
+            pn.widgets.FloatInput(value=0.1, start=0.0, end=1.0, step=0.01, width=130),
+            pn.widgets.RadioButtonGroup(options={"a": 1, "b": 2}, value=2), pn.widgets.Select(options=["x", "y"]),
+            pn.widgets.Checkbox(label="log"), pn.widgets.Button(label="Reset"), pn.widgets.FileInput(accept=".json"),
+            pn.widgets.FileDownload(callback=lambda: None, filename="a.csv", embed=False),
+            pn.widgets.MultiChoice(options=["a", "b"], value=["a"]), pn.widgets.Player(start=0, end=3, value=0),
+            pn.pane.HTML("<b>x</b>", stylesheets=[":host{color:red}"], css_classes=["n"]), pn.pane.HTML(""),
+            pn.pane.Alert("a", alert_type="warning", visible=False), pn.pane.LaTeX("$$x$$", renderer="katex"),
+            pn.pane.Bokeh(Div(text="d")), pn.Row(slider, sizing_mode="stretch_width", margin=0),
+            pn.Column(min_height=300), pn.Card(pn.pane.HTML("c"), title="Coach", header_background="#f3f5f8"),
+            pn.Tabs(("a", pn.Column()), ("b", pn.Column()), dynamic=True)]
+
+
+def test_init_params_in_one_pass_gives_panels_own_answer():
+    from panel.reactive import Syncable
+
+    compat.uninstall_init_params()
+    panels = Syncable.__dict__["_init_params"]
+    for obj in _panel_objects():
+        assert compat._init_params_one_pass(obj) == panels(obj), type(obj).__name__
+        assert list(compat._init_params_one_pass(obj)) == list(panels(obj))  # the same order too
+
+
+def test_init_params_install_and_uninstall():
+    from bokeh.document import Document
+    from panel.reactive import Syncable
+
+    panels = Syncable.__dict__["_init_params"]
+    docs = []
+    try:
+        for install in (False, True):
+            if install:
+                assert compat.install_init_params() is True and compat.install_init_params() is True
+                assert Syncable._init_params is compat._init_params_one_pass
+            doc = Document()
+            pn.Column(*_panel_objects()).get_root(doc)
+            docs.append(sorted(type(m).__name__ for m in doc.models))
+    finally:
+        compat.uninstall_init_params()
+    assert Syncable.__dict__["_init_params"] is panels
+    assert docs[0] == docs[1]
