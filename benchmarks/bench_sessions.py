@@ -18,7 +18,7 @@ Measured in one run, dashboard against a one-figure Panel app (one slider, one B
     document (``Application.initialize_document``: the app code and Panel's Bokeh models) and in
     serialising it for the websocket (``Document.to_json``), with the number of models sent;
 (c) updates per second one process sustains: N client sessions (no browsers) each set the V_y0 slider
-    (then the mass slider) once per round, rounds ``--gap`` apart (longer than the dashboard's
+    (then the mass slider) once per round, each a value no client sent before, rounds ``--gap`` apart (longer than the dashboard's
     TEXT_DELAY_MS, so the deferred table/notes are included); the server's CPU time per processed
     update gives updates/s = 1 / CPU per update.
 
@@ -172,8 +172,9 @@ def updates_per_second(proc, url, clients, rounds, gap, slider_classes):
             wait_idle(proc)
             c0, t0 = cpu_seconds(proc), time.monotonic()
             for r in range(rounds):
-                for s, slider in zip(sessions, sliders):
-                    slider.value = values[r % len(values)]
+                for ci, (s, slider) in enumerate(zip(sessions, sliders)):
+                    # a value no client has sent before (a result cached per process must not flatter it)
+                    slider.value = values[r % len(values)] * (1 + 1e-3 * (ci + clients * (r // len(values))))
                     s.force_roundtrip()  # sends the change (and reads the server's patches)
                 time.sleep(gap)
                 for s in sessions:
