@@ -18,8 +18,8 @@ Measured in one run, dashboard against a one-figure Panel app (one slider, one B
     document (``Application.initialize_document``: the app code and Panel's Bokeh models) and in
     serialising it for the websocket (``Document.to_json``), with the number of models sent;
 (c) updates per second one process sustains: N client sessions (no browsers) each set the V_y0 slider
-    (then the mass slider) once per round, each a value no client sent before, rounds ``--gap`` apart (longer than the dashboard's
-    TEXT_DELAY_MS, so the deferred table/notes are included); the server's CPU time per processed
+    (then the mass slider) once per round, each a value no client sent before, rounds ``--gap`` apart
+    (longer than the dashboard's TEXT_DELAY_MS, so the deferred table/notes are included); the server's CPU time per processed
     update gives updates/s = 1 / CPU per update.
 
 The dashboard is served by ``python -m dashboards.serving`` (the Host/Origin check included), the
