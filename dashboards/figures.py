@@ -183,8 +183,9 @@ class CurveFigure:
 
     ``sources`` maps each curve key to its source (Bokeh ``name`` ``"<figure key>:<curve key>"``,
     columns ``dt``, ``k``; the highlighted curve's source also has ``top`` and draws the "rollover"
-    shading above it, ``sources["rollover"]``); ``band_<status>`` and ``line_<line key>`` are the
-    no-force bands (``x0``, ``x1``) and the reference lines (names ``"<key>:band_<status>"``, ...).
+    shading above it, ``sources["rollover"]``); ``bands`` holds the no-force bands of every status
+    (``x0``, ``x1``, ``status``, ``fill_color``, ``fill_alpha``; name ``"<key>:bands"``) and ``line_<line key>``
+    the reference lines (names ``"<key>:line_<line key>"``).
     :meth:`update` sends only the columns that changed, so zoom and pan survive an update.
     """
 
@@ -208,14 +209,15 @@ class CurveFigure:
             return _add_glyph(fig, src, glyph_class, view_filter=shared["filter"], **props)
 
         dt = data["dt"]
-        # no-force bands (behind everything)
+        # no-force bands (behind everything): one renderer for every status, each band with its status's
+        # colour and alpha (one source, view and glyph instead of one per status: 20 Bokeh models fewer)
+        src = source(dict(x0=[], x1=[], status=[], fill_color=[], fill_alpha=[]), f"{key}:bands")
+        bands = glyph(src, "VStrip", x0="x0", x1="x1", fill_color="fill_color", fill_alpha="fill_alpha", line_alpha=0)
+        self.sources["bands"] = src
         for st in band_statuses():
             style = band_style(st)
-            src = source(dict(x0=[], x1=[]), f"{key}:band_{st}")
             look = dict(fill_color=style["color"], fill_alpha=style["alpha"], line_alpha=0)
-            r = glyph(src, "VStrip", x0="x0", x1="x1", **look)
-            self.sources[f"band_{st}"] = src
-            entries[f"band_{st}"] = [style["label"], "fill", look, r, "vstrip", ("x0", "x1")]
+            entries[f"band_{st}"] = [style["label"], "fill", look, bands, "vstrip", ("x0", "x1")]
         # rollover region above the highlighted curve: drawn from the highlighted curve's own source
         # (one data change per update instead of two)
         top = 1e6 if log_y else 1e3
@@ -260,7 +262,8 @@ class CurveFigure:
                 legend_entries[entry_key] = [entry_label or label, kind, dict(look), [r], method, fields]
             else:
                 e = legend_entries[entry_key]
-                e[3].append(r)
+                if r not in e[3]:
+                    e[3].append(r)
                 e[2].setdefault("colors", [e[2].get("line_color", e[2].get("fill_color"))])
                 e[2]["colors"].append(look.get("line_color", look.get("fill_color")))
         legend_order = list(legend_entries)
@@ -365,11 +368,14 @@ class CurveFigure:
             self._set(self.sources[f"line_{line['key']}"], dt=np.array([dt[0], dt[-1]]),
                       k=np.array([line["y"], line["y"]], dtype=float))
             self._set_label(f"line_{line['key']}", line["label"])
-        for st in band_statuses():
-            bands = [b for b in data["bands"] if b["status"] == st]
-            self._set(self.sources[f"band_{st}"], x0=np.array([b["x0"] for b in bands], dtype=float),
-                      x1=np.array([b["x1"] for b in bands], dtype=float))
-            # (the legend keeps both band entries: toggling an item re-renders the whole legend)
+        styles = {st: band_style(st) for st in band_statuses()}
+        bands = [b for st in styles for b in data["bands"] if b["status"] == st]  # drawn in status order
+        self._set(self.sources["bands"], x0=np.array([b["x0"] for b in bands], dtype=float),
+                  x1=np.array([b["x1"] for b in bands], dtype=float),
+                  status=np.array([b["status"] for b in bands], dtype=np.int64),
+                  fill_color=np.array([styles[b["status"]]["color"] for b in bands], dtype=str),
+                  fill_alpha=np.array([styles[b["status"]]["alpha"] for b in bands], dtype=float))
+        # (the legend keeps its band entry: toggling an item re-renders the whole legend)
 
 
 def _top(k, top):

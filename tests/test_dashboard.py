@@ -28,6 +28,13 @@ def k_of(dash, key, curve="current"):
     return np.asarray(dash.figures[key].sources[curve].data["k"], dtype=float)
 
 
+def band_data(dash, key, status):
+    """The no-force bands of one status in figure ``key`` (``x0``, ``x1`` [s]), and each one's fill as drawn."""
+    data = dash.figures[key].sources["bands"].data
+    rows = np.asarray(data["status"]) == status
+    return {c: np.asarray(data[c])[rows] for c in ("x0", "x1", "fill_color", "fill_alpha")}
+
+
 def same(a, b):
     return np.array_equal(np.asarray(a, dtype=float), np.asarray(b, dtype=float), equal_nan=True)
 
@@ -80,7 +87,7 @@ def test_vy0_slider_moves_the_current_curves_not_the_family(dash):
     assert same(k_of(dash, "obstacle_vy0"), s.obstacle_curve().value)
     assert same(k_of(dash, "obstacle_vy0", "vy0_10"), before_family)
     # above CVS short impacts always roll: the band is shaded and ends at the model's minimum duration
-    bands = dash.figures["obstacle_vy0"].sources[f"band_{ALWAYS_ROLLS}"].data
+    bands = band_data(dash, "obstacle_vy0", ALWAYS_ROLLS)
     assert len(bands["x0"]) == 1 and bands["x0"][0] == pytest.approx(s.duration_min)
     t_min = s.obstacle_min_duration()
     dt = s.durations()
@@ -199,7 +206,7 @@ def test_printed_variant_carries_the_eq24_note(dash):
 def test_no_force_stretches_are_explained(dash):
     notes = dash.families["obstacle_vy0"].notes.object
     assert "outside the model" in notes and "every impact rolls" in notes
-    outside = dash.figures["obstacle_vy0"].sources[f"band_{OUTSIDE_MODEL}"].data
+    outside = band_data(dash, "obstacle_vy0", OUTSIDE_MODEL)
     assert len(outside["x0"]) == 1 and outside["x1"][0] == pytest.approx(1.0)
 
 
@@ -357,6 +364,33 @@ def test_status_bands_are_half_way_on_the_log_scale():
     assert b[1]["x0"] == pytest.approx(math.sqrt(dt[4] * dt[5])) and b[1]["x1"] == dt[-1]
 
 
+def test_every_no_force_band_is_one_renderer_in_its_statuss_colour(dash):
+    """The bands of all statuses share one renderer (fewer models per session), each band still drawn in the
+    colour and alpha of its own status, and one legend entry toggles them all."""
+    from bokeh.models import VStrip
+
+    from dashboards import figures as F
+
+    dash.widgets["lateral_speed"].value = 30.0  # above CVS: every impact rolls at short Δt, too
+    fig = dash.figures["obstacle_vy0"]
+    strips = [r for r in fig.fig.renderers if isinstance(r.glyph, VStrip)]
+    assert len(strips) == 1 and strips[0].data_source is fig.sources["bands"]
+    assert len(band_data(dash, "obstacle_vy0", ALWAYS_ROLLS)["x0"]) == 1
+    dash.widgets["lateral_speed"].value = 15.0  # an outside-the-model stretch at long Δt
+    assert len(band_data(dash, "obstacle_vy0", OUTSIDE_MODEL)["x0"]) == 1
+    for speed in (30.0, 15.0):
+        dash.widgets["lateral_speed"].value = speed
+        data = fig.sources["bands"].data
+        assert len(data["status"]) >= 1
+        for status, color, alpha in zip(data["status"], data["fill_color"], data["fill_alpha"]):
+            style = F.band_style(int(status))
+            assert (color, alpha) == (style["color"], style["alpha"])
+    # the legend's band entry hides that one renderer
+    tags = set(strips[0].tags)
+    assert len(tags) == 1 and next(iter(tags)) in dash.families["obstacle_vy0"].legend.object.js_property_callbacks[
+        "change:active"][0].code
+
+
 def test_a_new_status_gets_a_band_from_the_status_table(monkeypatch):
     """A status added to rollover.domain.STATUS_REASONS is shaded and labelled with no other change."""
     from dashboards import figures as F
@@ -458,11 +492,12 @@ def test_served_first_document_stays_small(monkeypatch):
     built when first shown). The first screen's coach cross-section, verdict and sweep button add
     ~35 (a bare Plot without axes or tools, its sources sharing one policy and one filter), the five
     suspension and tyre sliders of the tilt table and their card ~8, the typed-value box beside each of
-    the 15 sliders and the row holding the two 30, the About & glossary disclosure 1."""
+    the 15 sliders and the row holding the two 30, the About & glossary disclosure 1 (256); the k–Δt
+    figure's no-force bands of every status one renderer, not one per status: 236."""
     from bokeh.models import CheckboxGroup, GlyphRenderer, Plot
 
     d, doc = _served_first_document(monkeypatch)
-    assert len(doc.models) <= 255
+    assert len(doc.models) <= 236
     plots = [m for m in doc.models if isinstance(m, Plot)]
     assert sorted(p.name for p in plots) == ["cross_section", "obstacle_vy0"]  # no legend figure beside the plot
     fig = d.figures["obstacle_vy0"]
