@@ -578,7 +578,8 @@ def test_legend_entries_toggle_their_own_renderers(dash):
     assert tagged[tags[fig._legend_order.index("current")]] == [fig._curve_renderers["current"]]
     assert [r.data_source for r in tagged[tags[fig._legend_order.index("rollover")]]] == [fig.sources["rollover"]]
     bands = tagged[tags[fig._legend_order.index("bands")]]
-    assert len(bands) == len(F.band_statuses()) and all(type(r.glyph).__name__ == "VStrip" for r in bands)
+    assert len(bands) == 1 and type(bands[0].glyph).__name__ == "VStrip"  # every status's bands: one renderer
+    assert bands[0].data_source is fig.sources["bands"]
 
 
 @pytest.mark.parametrize("key", [f.key for f in FAM.FAMILIES if f.is_curve])
