@@ -194,7 +194,10 @@ class SpeedHistogram:
     """Histogram of a speed [km/h] (source ``uncertainty:<name>_hist``: ``left``, ``right``, ``top``) with
     our point value and the paper's printed value as vertical lines named in the legend."""
 
-    def __init__(self, d, *, height=330, width=None):
+    HEIGHT = 330  # [px]
+
+    def __init__(self, d, *, height=None, width=None):
+        height = height or self.HEIGHT
         models, _ = _bokeh()
         name = d["name"] or "speed"
         self.key = f"{name.lower()}_hist"
@@ -244,7 +247,10 @@ class SensitivityChart:
     """Bars of S1 and ST (or the variance shares) per input, ± 95 % half-widths (source
     ``uncertainty:<output>_sens``)."""
 
-    def __init__(self, d, output, *, height=280, width=None):
+    HEIGHT = 280  # [px]
+
+    def __init__(self, d, output, *, height=None, width=None):
+        height = height or self.HEIGHT
         models, _ = _bokeh()
         self.output = output
         self.key = f"{output.lower()}_sens"
@@ -294,7 +300,10 @@ class SensitivityChart:
 class ElasticityChart:
     """Grouped bars of ∂ln y/∂ln x per input, CVS and V2 (sources ``uncertainty:elasticity_<output>``)."""
 
-    def __init__(self, elasticities, *, height=280, width=None):
+    HEIGHT = 280  # [px]
+
+    def __init__(self, elasticities, *, height=None, width=None):
+        height = height or self.HEIGHT
         models, _ = _bokeh()
         self.key = "elasticities"
         self.fig = fig = _figure(ELASTICITY_TITLE, "", "input", "elasticity [-]", height=height, width=width,
@@ -332,7 +341,10 @@ class BandPlot:
     """5–95 % band and median of k_G (or k_Gy/k_Gz) against Δt [s], log Δt axis (sources
     ``uncertainty:<q>_band`` with ``dt``, ``p05``, ``p95`` and ``uncertainty:<q>_median`` with ``dt``, ``k``)."""
 
-    def __init__(self, d, vy0_kmh, variant="", *, height=330, width=None):
+    HEIGHT = 330  # [px]
+
+    def __init__(self, d, vy0_kmh, variant="", *, height=None, width=None):
+        height = height or self.HEIGHT
         models, _ = _bokeh()
         q = d["quantity"]
         self.key = "obstacle_band" if q == "k_G" else "two_vehicle_band"

@@ -144,19 +144,23 @@ def spreads_table_html(rows):
             f"</thead><tbody>{body}</tbody></table>")
 
 
-def summary_html(d):
-    """Probabilities at V_y0, invalid counts, what the V2 chart shows, and the compute time."""
+def summary_html(d, v2_pending=False):
+    """Probabilities at V_y0, invalid counts, what the V2 chart shows, and the compute time (``v2_pending``:
+    the V2 part is still being computed, and the text says so instead of its numbers)."""
     if not d["timings"]:
         return "<p>Not computed yet.</p>"
+    p180 = "<b data-p180-pending>still being computed</b>" if v2_pending else f"<b data-p180>{d['p180']:.3f}</b>"
     parts = [f"<p>At V_y0 = {d['vy0_kmh']:.1f} km/h: P(90° roll, V_y0 ≥ CVS) = <b data-p90>{d['p90']:.3f}</b>, "
-             f"P(180° roll, V_y0 ≥ V2) = <b data-p180>{d['p180']:.3f}</b>.</p>"]
-    for key in ("cvs", "v2"):
+             f"P(180° roll, V_y0 ≥ V2) = {p180}.</p>"]
+    for key in (("cvs",) if v2_pending else ("cvs", "v2")):
         inv = d[key]["invalid"]
         if inv:
             parts.append(f"<p>{esc(d[key]['name'])}: samples not counted — "
                          + "; ".join(f"{esc(k)}: {v}" for k, v in inv.items()) + ".</p>")
-    parts.append(f"<p>CVS chart: {esc(d['cvs_sens']['note'])}. V2 chart: {esc(d['v2_sens']['note'])}.</p>")
-    parts.append(f"<p class='rv-timing'>Computed in <span data-ms>{1e3 * d['timings'].get('total', math.nan):.0f}"
+    v2_note = "still being computed" if v2_pending else esc(d["v2_sens"]["note"])
+    parts.append(f"<p>CVS chart: {esc(d['cvs_sens']['note'])}. V2 chart: {v2_note}.</p>")
+    what = "The CVS part computed" if v2_pending else "Computed"
+    parts.append(f"<p class='rv-timing'>{what} in <span data-ms>{1e3 * d['timings'].get('total', math.nan):.0f}"
                  "</span> ms.</p>")
     return "".join(parts)
 
@@ -174,8 +178,13 @@ FIGURE_PARTS = {
 FIGURES = tuple(FIGURE_PARTS)
 #: The figures that depend on the impact (V_y0, Δt, §2.2); the others only on the vehicle and the spreads.
 BAND_FIGURES = ("obstacle_band", "two_vehicle_band")
-#: The figures that need the §3.2 V2 (computed after the CVS ones when the spreads change).
-V2_FIGURES = ("v2_hist", "v2_sens", "elasticities")
+#: The figures that need the §3.2 V2 samples (computed after the CVS ones; until then they show the last V2).
+V2_FIGURES = ("v2_hist", "v2_sens")
+#: The order in which a served session's first view builds the figures, one per event-loop turn.
+BUILD_ORDER = ("cvs_hist", "obstacle_band", "cvs_sens", "two_vehicle_band", "elasticities", "v2_hist", "v2_sens")
+#: Said on the tab while the V2 part is computed.
+V2_PENDING_TEXT = ("V2 (§3.2, 180° roll) is still being computed: its histogram, its indices and P(180° roll) "
+                   "follow in a moment; the CVS figures, the k_G bands and P(90° roll) are up to date.")
 
 
 class TabFigure:
@@ -277,14 +286,18 @@ class UncertaintyView(pn.viewable.Viewer):
         self.stale = True
         self._following = False
         self._figures = None  # {key: TabFigure}, made when first shown
+        self._slots = {}  # {key: (row, index)}: where each figure goes in the layout
         self._layout = None
-        self._running = None  # the background analysis (a Future) while it runs
-        self._again = False  # a change arrived while it ran: update once more when it ends
+        self._v2_data = self.data  # what the V2 figures show (the last V2 while a new one is computed)
+        self._generation = 0  # counts the analyses started; a V2 result of an older one is dropped
+        self._v2_generation = None  # the analysis whose V2 part is being computed in the worker
+        self._v2_future = None
+        self.n_superseded = 0  # V2 results dropped because a newer change had superseded them
         self._idle = threading.Event()
         self._idle.set()
         self.param.watch(self._on_settings, list(self._SPREADS + self._SETTINGS))
         if _session_document() is not None:
-            _warm_worker()
+            _warm_later()
 
     # ---- the spreads --------------------------------------------------------------------------
     def uncertainty(self):
@@ -318,65 +331,84 @@ class UncertaintyView(pn.viewable.Viewer):
                 self._following = False
 
     # ---- compute -----------------------------------------------------------------------------
+    @property
+    def v2_pending(self):
+        """True while the §3.2 V2 part of the shown analysis is still being computed (a served session)."""
+        return self._v2_generation is not None
+
     def update(self):
         """Bring the analysis up to date with the scenario and the controls, and show it (when shown).
 
-        Only the impact changed: the bands and probabilities, here and now. Otherwise the whole analysis:
-        in a served session in a background thread (this returns at once; :meth:`wait` blocks until it has
-        been shown), else here. Returns :attr:`data` (in a served session, the data shown so far)."""
-        if self._running is not None:
-            self._again = True  # the running analysis ends with a second, up-to-date update
-            return self.data
+        Only the impact changed: the bands and probabilities, here and now. Otherwise, in a served session,
+        the CVS part (CVS, its indices, the k_G bands, P(90°); a few tens of ms) here and now, and the whole
+        analysis with the §3.2 V2 in the worker process, shown when it arrives unless a newer change has
+        superseded it (:meth:`wait` blocks until then); elsewhere the whole analysis here. Returns
+        :attr:`data` (in a served session, the data shown so far)."""
         t0 = time.perf_counter()
         self._follow_body_height()
         request = self._analysis_request()
         if self.result is not None and request["key"] == self._result_key:
-            self._finish(request, *self._compute(request, partial=True), t0=t0)
+            self._show(request, *self._compute(request, partial=True), t0, partial=True)
             return self.data
+        self._supersede_v2()
         doc = _session_document()
-        if doc is None:
-            self._finish(request, *self._compute(request), t0=t0)
+        if doc is None or not (request["n_v2"] or request["n_sobol_v2"]):
+            self._show(request, *self._compute(request), t0)
             return self.data
-        self._idle.clear()
-        self._show_status("Computing the analysis for the new inputs…")
-
-        def push(fn, *args):
-            def apply():
-                with set_curdoc(doc):
-                    fn(*args)
-            doc.add_next_tick_callback(apply)  # the thread-safe way onto the session's document
-
-        def submit(req, then):
-            try:
-                future = _worker().submit(uncertainty_analysis, req["coach"], req["uncertainty"],
-                                          **_analysis_kwargs(req))
-            except Exception as exc:  # noqa: BLE001 - e.g. a worker that died: say so, never a dead tab
-                push(self._finish, request, None, f"Uncertainty analysis failed: {type(exc).__name__}: {exc}", t0)
-                return None
-            future.add_done_callback(lambda f: then(*_outcome(f)))
-            return future
-
-        def after_quick(result, error):
-            if self._again:  # superseded by a newer change: start that one instead of this V2 part
-                push(self._restart)
-                return
-            push(self._show_quick, request, result, error)
-            submit(request, lambda result, error: push(self._finish, request, result, error, t0))
-
-        if request["n_v2"] or request["n_sobol_v2"]:  # the CVS part first: a few tens of ms
-            self._running = submit(dict(request, n_v2=0, n_sobol_v2=0), after_quick) or self._running
-        else:
-            self._running = submit(request, lambda result, error: push(self._finish, request, result, error, t0))
+        result, error = self._compute(dict(request, n_v2=0, n_sobol_v2=0))
+        if result is not None:
+            self._v2_generation = self._generation
+            self._idle.clear()
+        self._show(request, result, error, t0)
+        if result is not None:
+            self._submit_v2(doc, request, self._generation, t0)
         return self.data
 
-    def _restart(self):
-        self._running = None
-        self._again = False
-        self.update()
-
     def wait(self, timeout=None):
-        """Block until a background analysis has been shown (tests, scripts). True if it has."""
+        """Block until the V2 part of a served analysis has been shown (tests, scripts). True if it has."""
         return self._idle.wait(timeout)
+
+    def _supersede_v2(self):
+        """A new analysis starts: the V2 part in flight, if any, is cancelled if it has not started yet and
+        in any case never shown (its generation is no longer the current one)."""
+        self._generation += 1
+        if self._v2_future is not None:
+            self._v2_future.cancel()
+        self._v2_future = None
+        self._v2_generation = None
+        self._idle.set()
+
+    def _submit_v2(self, doc, request, generation, t0):
+        """The whole analysis of ``request`` in the worker process; its result back on the session."""
+        def arrived(future):  # on the pool's thread: only hand the outcome over to the session
+            outcome = (None, "") if future.cancelled() else _outcome(future)
+            _on_session(doc, self._v2_arrived, request, generation, *outcome, t0)
+
+        try:
+            future = _worker().submit(uncertainty_analysis, request["coach"], request["uncertainty"],
+                                      **_analysis_kwargs(request))
+        except Exception as exc:  # noqa: BLE001 - e.g. a worker that died: say so, never a dead tab
+            self._v2_arrived(request, generation, None, f"Uncertainty analysis failed: {type(exc).__name__}: {exc}", t0)
+            return
+        self._v2_future = future
+        future.add_done_callback(arrived)
+
+    def _v2_arrived(self, request, generation, result, error, t0):
+        """The worker's analysis of ``request``: shown unless superseded; at the impact of now (V_y0 may
+        have moved meanwhile, which only the bands and the probabilities depend on)."""
+        if generation != self._v2_generation:
+            self.n_superseded += 1
+            return
+        self._v2_future = None
+        self._v2_generation = None
+        now = self._analysis_request()
+        if result is not None and now["key"] == request["key"] and now["impact_key"] != request["impact_key"]:
+            try:
+                result, request = result.at_impact(now["coach"], **now["impact"]), now
+            except (ValueError, RuntimeError) as exc:
+                result, error = None, _error_text(exc)
+        self._show(request, result, error, t0, counted=False)
+        self._idle.set()
 
     def _analysis_request(self):
         """Everything the analysis reads, copied on the session's thread (the worker never reads params)."""
@@ -386,6 +418,7 @@ class UncertaintyView(pn.viewable.Viewer):
                     n_samples=self.n_samples, n_v2=self.n_v2, n_sobol_v2=self.n_sobol_v2, seed=self.seed,
                     impact=dict(lateral_speed=s.lateral_speed, variant=s.variant, friction=s.friction,
                                 component=self.component, durations=np.geomspace(lo, hi, 60)),
+                    impact_key=(s.lateral_speed, s.variant, s.friction, self.component, lo, hi),
                     scenario=SimpleNamespace(variant=s.variant, coach=SimpleNamespace(
                         inertia_source=s.coach.inertia_source)))
 
@@ -398,41 +431,31 @@ class UncertaintyView(pn.viewable.Viewer):
         except (ValueError, RuntimeError) as exc:
             return None, _error_text(exc)
 
-    def _show_quick(self, request, result, error):
-        """The CVS part of a running analysis: the CVS figures and the bands now, the V2 ones to follow."""
-        if result is None or self._figures is None:
-            return
-        data = plot_data(result, request["scenario"])
-        with pn.io.hold():
-            for key in FIGURES:
-                if key not in V2_FIGURES:
-                    self._figures[key].update(data)
-            self._show_status("Computing V2 (§3.2): its histogram, indices and P(180° roll) follow…")
-
-    def _finish(self, request, result, error, t0):
-        partial = self._running is None and result is not None and request["key"] == self._result_key
+    def _show(self, request, result, error, t0, partial=False, counted=True):
+        """Take ``result`` (None: keep the last one) and ``error`` as the analysis shown, and show them."""
         self.error = error
         if result is not None:
             self.result = result
             self._result_key = request["key"]
             self.data = plot_data(result, request["scenario"])
-            self.n_partial_updates += partial
-        self.n_updates += 1
+            if not self.v2_pending:
+                self._v2_data = self.data
+        if counted:
+            self.n_updates += 1
+            self.n_partial_updates += partial and result is not None
         self.stale = False
-        self._running = None
         self._push(partial)
         self.last_seconds = time.perf_counter() - t0
-        if self._again:
-            self._again = False
-            self.update()
-        if self._running is None:
-            self._idle.set()
 
     def _speeds_key(self):
         """What the speed distributions, elasticities and Sobol' indices depend on (not the impact)."""
         coach = self.scenario.coach
         return (tuple(coach.to_dict()["parameters"].items()),
                 tuple(getattr(self, k) for k in self._SPREADS + ("n_samples", "n_v2", "n_sobol_v2", "seed")))
+
+    def _figure_data(self, key):
+        """The data figure ``key`` shows: the V2 ones keep the last V2 while a new one is computed."""
+        return self._v2_data if key in V2_FIGURES else self.data
 
     def _push(self, partial=False):
         """Show :attr:`data`: the figures' sources assigned in place (only the bands after a partial update)."""
@@ -444,12 +467,12 @@ class UncertaintyView(pn.viewable.Viewer):
             else:
                 for key, fig in self._figures.items():
                     if key in BAND_FIGURES or not partial:
-                        fig.update(self.data)
+                        fig.update(self._figure_data(key))
             p = self._panes
             p["error"].object = f"**No uncertainty analysis for these inputs:** {self.error}" if self.error else ""
             p["error"].visible = bool(self.error)
-            self._show_status("")
-            text = summary_html(self.data)
+            self._show_status(V2_PENDING_TEXT if self.v2_pending else "")
+            text = summary_html(self.data, v2_pending=self.v2_pending)
             if p["summary"].object != text:
                 p["summary"].object = text
             if not partial:
@@ -462,13 +485,14 @@ class UncertaintyView(pn.viewable.Viewer):
                         p[f"basis_{name}"].object = text
 
     def _show_status(self, text):
+        """The status line (always in the layout: showing or hiding a pane makes the browser lay out the
+        whole tab again)."""
         if self._layout is None:
             return
-        html = f'<p class="rv-u-status" role="status">{esc(text)}</p>' if text else ""
+        html = f'<p class="rv-u-status" role="status">{esc(text)}</p>'
         pane = self._panes["status"]
         if pane.object != html:
             pane.object = html
-        pane.visible = bool(text)
 
     def _on_settings(self, *events):
         if self._following:
@@ -513,7 +537,7 @@ class UncertaintyView(pn.viewable.Viewer):
                                                            description=self.param.component.doc),
                               sizing_mode="stretch_width")
         p["error"] = pn.pane.Alert("", alert_type="danger", visible=False, sizing_mode="stretch_width")
-        p["status"] = pn.pane.HTML("", visible=False, sizing_mode="stretch_width")
+        p["status"] = pn.pane.HTML('<p class="rv-u-status" role="status"></p>', sizing_mode="stretch_width")
         p["summary"] = pn.pane.HTML("", sizing_mode="stretch_width", css_classes=["rv-u-summary"])
         p["spreads"] = pn.pane.HTML("", sizing_mode="stretch_width", css_classes=["rv-u-spreads"])
         self._figure_area = pn.Column(sizing_mode="stretch_width", css_classes=["rv-u-figures"])
@@ -531,31 +555,74 @@ class UncertaintyView(pn.viewable.Viewer):
 
 
     def _build_figures(self):
-        """The Bokeh figures (:class:`TabFigure`, sources updated in place from then on)."""
-        self._figures = {key: build_figure(key, self.data) for key in FIGURES}
-        panes = {key: pn.pane.Bokeh(fig.figure, sizing_mode="stretch_width", css_classes=[f"rv-u-{key}"])
-                 for key, fig in self._figures.items()}
-        self._panes.update(panes)
-        self._figure_area[:] = [
-            pn.Row(panes["cvs_hist"], panes["v2_hist"], sizing_mode="stretch_width"),
-            pn.Row(panes["cvs_sens"], panes["v2_sens"], sizing_mode="stretch_width"),
-            panes["elasticities"],
-            pn.Row(panes["obstacle_band"], panes["two_vehicle_band"], sizing_mode="stretch_width")]
+        """The Bokeh figures (:class:`TabFigure`, sources updated in place from then on), each in a slot
+        of its size. In a served session one figure per event-loop turn, the CVS histogram first: the
+        loop is shared by every session, and the whole tab at once held it for a second or more."""
+        self._figures = {}
+        slots = {key: pn.Spacer(height=FIGURE_PARTS[key][0].HEIGHT, sizing_mode="stretch_width") for key in FIGURES}
+        rows = [pn.Row(slots["cvs_hist"], slots["v2_hist"], sizing_mode="stretch_width"),
+                pn.Row(slots["cvs_sens"], slots["v2_sens"], sizing_mode="stretch_width"),
+                pn.Row(slots["elasticities"], sizing_mode="stretch_width"),
+                pn.Row(slots["obstacle_band"], slots["two_vehicle_band"], sizing_mode="stretch_width")]
+        self._slots = {key: (row, list(row).index(slot)) for row in rows for key, slot in slots.items() if slot in row}
+        self._figure_area[:] = rows
+        doc = _session_document()
+        if doc is None:
+            for key in BUILD_ORDER:
+                self._build_figure(key)
+            return
+
+        def build(i=0):
+            self._build_figure(BUILD_ORDER[i])
+            if i + 1 < len(BUILD_ORDER):
+                _on_session(doc, build, i + 1, delay_ms=BUILD_GAP_MS)
+
+        _on_session(doc, build)
+
+    def _build_figure(self, key):
+        fig = self._figures[key] = build_figure(key, self._figure_data(key))
+        pane = self._panes[key] = pn.pane.Bokeh(fig.figure, sizing_mode="stretch_width", css_classes=[f"rv-u-{key}"])
+        row, index = self._slots[key]
+        row[index] = pane
 
 
-def _warm_worker():
-    """Start the worker process a few seconds after the server's first session (not during it: its
-    imports would compete with the page), so that the tab's first opening does not wait for it."""
+#: Milliseconds between the figures of a first view (other sessions' events are served in between) [ms].
+BUILD_GAP_MS = 15
+
+
+def _on_session(doc, fn, *args, delay_ms=None):
+    """Run ``fn(*args)`` on the session's event loop with its document current: at the next turn
+    (``Document.add_next_tick_callback``, safe from any thread; Panel, "Set Up Manual Threading") or
+    after ``delay_ms`` (from the loop's thread only)."""
+    def run():
+        with set_curdoc(doc):
+            fn(*args)
+
+    if delay_ms is None:
+        doc.add_next_tick_callback(run)
+    else:
+        doc.add_timeout_callback(run, delay_ms)
+
+
+def _warm_later():
+    """A few seconds after the server's first session (not during it: it would compete with the page),
+    in a background thread: start the worker process and import here what the CVS part needs (SciPy,
+    SALib and pandas, ~1.3 s), so that the tab's first opening waits for neither."""
     global _WARMING
     if _WARMING is None:
-        _WARMING = threading.Timer(WARM_AFTER_S, _worker)
+        _WARMING = threading.Timer(WARM_AFTER_S, _warm)
         _WARMING.daemon = True
         _WARMING.start()
 
 
+def _warm():
+    _worker()
+    uncertainty_analysis(Coach.paper(), lateral_speed=0.0, n_samples=64, n_v2=0, n_sobol=32, n_sobol_v2=0)
+
+
 _WARMING = None
-#: Seconds after the first session at which the worker process is started [s].
-WARM_AFTER_S = 8.0
+#: Seconds after the first session at which the worker process and the imports are warmed [s].
+WARM_AFTER_S = 4.0
 
 
 def _session_document():

@@ -1,0 +1,165 @@
+"""The Uncertainty tab as in a served session, without a browser: a session document whose event loop
+is a list the test runs turn by turn, and a worker pool whose analyses finish when the test says so.
+The CVS part is painted before the V2 part, a superseded V2 result is never painted, the tab says in
+words that V2 is still being computed, and the first view builds one figure per turn."""
+from __future__ import annotations
+
+from concurrent.futures import Future
+
+import numpy as np
+import pytest
+from bokeh.document import Document
+
+import dashboards.uncertainty_view as uv
+from dashboards.uncertainty_view import BUILD_ORDER, FIGURES, UncertaintyView, plot_data
+from rollover import Scenario, from_kmh
+from rollover.uncertainty import uncertainty_analysis
+
+COUNTS = dict(n_samples=256, n_v2=16, n_sobol_v2=0)
+
+
+class SessionDocument(Document):
+    """A document whose next-tick and timeout callbacks wait in :attr:`turns` until :meth:`run`."""
+
+    def __init__(self):
+        super().__init__()
+        self.turns = []
+
+    def add_next_tick_callback(self, callback):
+        self.turns.append(callback)
+
+    def add_timeout_callback(self, callback, timeout_milliseconds):
+        self.turns.append(callback)
+
+    def run(self, turns=None):
+        """Run ``turns`` loop turns (all, including the ones they schedule, if None)."""
+        done = 0
+        while self.turns and (turns is None or done < turns):
+            self.turns.pop(0)()
+            done += 1
+
+
+class Pool:
+    """The worker pool: every analysis is taken up at once (it cannot be cancelled) and finishes on
+    :meth:`finish`."""
+
+    def __init__(self):
+        self.jobs = []
+
+    def submit(self, fn, *args, **kwargs):
+        future = Future()
+        future.set_running_or_notify_cancel()
+        self.jobs.append((future, fn, args, kwargs))
+        return future
+
+    def finish(self, i):
+        future, fn, args, kwargs = self.jobs[i]
+        future.set_result(fn(*args, **kwargs))
+
+
+@pytest.fixture
+def served(monkeypatch):
+    doc, pool = SessionDocument(), Pool()
+    monkeypatch.setattr(uv, "_session_document", lambda: doc)
+    monkeypatch.setattr(uv, "_worker", lambda: pool)
+    monkeypatch.setattr(uv, "_warm_later", lambda: None)
+    view = UncertaintyView(scenario=Scenario(), **COUNTS)
+    view.__panel__()
+    return view, doc, pool
+
+
+def _hist(view, key):
+    data = view._figures[key].chart.source.data
+    return np.asarray(data["left"]), np.asarray(data["top"])
+
+
+def _analysis(view):
+    s = view.scenario
+    lo, hi = sorted((s.duration_min, s.duration_max))
+    return plot_data(uncertainty_analysis(s.coach, view.uncertainty(), lateral_speed=s.lateral_speed, n_sobol=256,
+                                          durations=np.geomspace(lo, hi, 60), **COUNTS), s)
+
+
+def _status(view):
+    return view._panes["status"].object
+
+
+def test_first_view_builds_one_figure_per_turn_the_cvs_histogram_first(served):
+    view, doc, pool = served
+    view.update()
+    doc.run(1)
+    assert list(view._figures) == ["cvs_hist"]
+    assert _hist(view, "cvs_hist")[1].sum() == COUNTS["n_samples"]  # painted with the CVS part at once
+    doc.run(1)
+    assert list(view._figures) == list(BUILD_ORDER[:2])
+    doc.run()
+    assert sorted(view._figures) == sorted(FIGURES)
+
+
+def test_a_spread_change_paints_the_cvs_part_before_the_v2_part(served):
+    view, doc, pool = served
+    view.update()
+    doc.run()
+    # the CVS part is shown; V2 is being computed in the worker, and the tab says so in words
+    assert _hist(view, "cvs_hist")[1].sum() == COUNTS["n_samples"]
+    assert _hist(view, "v2_hist")[1].sum() == 0
+    assert view.v2_pending and "V2 (§3.2, 180° roll) is still being computed" in _status(view)
+    assert "P(180° roll, V_y0 ≥ V2) = <b data-p180-pending>still being computed</b>" in view._panes["summary"].object
+    pool.finish(0)
+    doc.run()
+    assert not view.v2_pending and "still being computed" not in _status(view)
+    ref = _analysis(view)  # the numbers shown are those of the whole analysis
+    np.testing.assert_array_equal(view.data["cvs"]["samples_kmh"], ref["cvs"]["samples_kmh"])
+    np.testing.assert_array_equal(view.data["v2"]["samples_kmh"], ref["v2"]["samples_kmh"])
+    assert view.data["p180"] == ref["p180"]
+    v2_before = _hist(view, "v2_hist")
+    assert v2_before[1].sum() == ref["v2"]["samples_kmh"].size > 0
+    cvs_before = _hist(view, "cvs_hist")
+
+    view.cg_height_sigma = 6.0  # a spread change: the CVS histogram follows before any V2 is back
+    assert len(pool.jobs) == 2
+    assert not np.array_equal(_hist(view, "cvs_hist")[0], cvs_before[0])
+    np.testing.assert_array_equal(_hist(view, "v2_hist")[0], v2_before[0])  # the last V2 until the new one
+    assert view.v2_pending and "still being computed" in _status(view)
+    pool.finish(1)
+    doc.run()
+    np.testing.assert_array_equal(view.data["v2"]["samples_kmh"], _analysis(view)["v2"]["samples_kmh"])
+    assert not np.array_equal(_hist(view, "v2_hist")[0], v2_before[0])
+
+
+def test_a_superseded_v2_result_is_never_painted(served):
+    view, doc, pool = served
+    view.update()
+    pool.finish(0)
+    doc.run()
+    shown = _hist(view, "v2_hist")
+    view.cg_height_sigma = 4.0  # its V2 is taken up by the worker ...
+    view.cg_height_sigma = 8.0  # ... and superseded before it is back
+    assert len(pool.jobs) == 3
+    pool.finish(1)
+    doc.run()
+    assert view.n_superseded == 1
+    np.testing.assert_array_equal(_hist(view, "v2_hist")[0], shown[0])  # not the superseded one
+    assert view.v2_pending
+    pool.finish(2)
+    doc.run()
+    assert not view.v2_pending
+    ref = _analysis(view)  # σ = 8 %
+    np.testing.assert_array_equal(view.data["v2"]["samples_kmh"], ref["v2"]["samples_kmh"])
+    assert not np.array_equal(_hist(view, "v2_hist")[0], shown[0])
+
+
+def test_a_vy0_move_while_v2_is_computed_is_shown_at_once_and_v2_arrives_at_the_new_vy0(served):
+    view, doc, pool = served
+    view.update()
+    doc.run()
+    view.scenario.lateral_speed = float(from_kmh(40.0))
+    view.update()  # the dashboard calls it on a V_y0 move: the bands now, not after the V2 part
+    assert view.n_partial_updates == 1 and view.data["vy0_kmh"] == pytest.approx(40.0)
+    assert view.v2_pending
+    pool.finish(0)  # computed for the old V_y0
+    doc.run()
+    ref = _analysis(view)
+    assert view.data["vy0_kmh"] == pytest.approx(40.0)
+    assert view.data["p180"] == ref["p180"]
+    np.testing.assert_array_equal(view.data["obstacle_band"]["median"], ref["obstacle_band"]["median"])
