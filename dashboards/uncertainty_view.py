@@ -4,16 +4,23 @@
 Panel's data-store pattern) and holds the spreads as its own parameters (σ or range, each with the
 basis of its default shown beside it), the sample counts and the §2.2 band component. Its
 :meth:`~UncertaintyView.update` runs :func:`rollover.uncertainty.uncertainty_analysis` and assigns
-plain data (:func:`plot_data`) to the sources of plain Bokeh figures (:mod:`dashboards.uncertainty_figures`)
-in place, under ``pn.io.hold()``. A V_y0, Δt or §2.2 change recomputes only the k_G bands and the
-probabilities (``UncertaintyResult.at_impact``, on the session's thread: ~20 ms); a change of the
-vehicle, the spreads or the counts runs the whole analysis (~0.5 s) in a worker process, so the
-server's event loop, shared by every session, stays free (a thread would still hold the GIL): first
-the CVS part (the CVS figures, the bands, P(90°)), then the §3.2 V2 part, each pushed back onto the
-session with ``Document.add_next_tick_callback`` (Bokeh's thread-safe entry; Panel, "Set Up Manual
-Threading"); a change that arrives meanwhile supersedes the V2 part.
-Outside a server (a notebook, the tests) it computes in the caller's thread. The dashboard calls
-:meth:`update` only while the tab is shown (its stale/deferred mechanism); hidden, nothing is computed.
+plain data (:func:`plot_data`, :mod:`dashboards.uncertainty_data`) to the sources of plain Bokeh figures
+(:mod:`dashboards.uncertainty_figures`) in place, under ``pn.io.hold()``. A V_y0, Δt or §2.2 change
+recomputes only the k_G bands and the probabilities (``UncertaintyResult.at_impact``: ~10 ms). In a
+served session a change of the vehicle, the spreads or the counts computes the CVS part (CVS, its
+indices, the bands, P(90°): ~25 ms) on the session's thread and paints it at once, the CVS histogram
+first and the other figures at the next turn of the event loop; the whole analysis with the §3.2 V2
+(~0.1 s) runs in the worker process (:mod:`dashboards.uncertainty_worker`; a thread
+would hold the GIL that the server's one event loop, shared by every session, needs), and its result
+comes back with ``Document.add_next_tick_callback`` (Bokeh's thread-safe entry; Panel, "Set Up Manual
+Threading"). Until then the tab says in words that V2 is still being computed and the V2 figures show
+the last V2. Every analysis has a generation number: a V2 result of a superseded one is dropped, never
+painted (and cancelled if the worker has not started it). The first view builds the controls and then
+the figures (the CVS histogram first) one per turn of the event loop, so that no turn holds it for long.
+Outside a server (a notebook, the tests) everything is computed and built in the caller's thread. The
+dashboard calls :meth:`update` only while the tab is shown (its stale/deferred mechanism); hidden,
+nothing is computed. The worker process and the CVS part's imports (SciPy, SALib, ~1.3 s) are warmed
+in a background thread a few seconds after the server's first session.
 
 The figures are pure functions of :func:`plot_data` (:data:`FIGURE_PARTS`), so the report
 (:func:`static_models`) draws the same figures; the teaching notes draw them with HoloViews
@@ -31,8 +38,7 @@ import panel as pn
 import param
 from panel.io.state import set_curdoc
 
-from rollover import Coach, Scenario, to_kmh
-from rollover.paper import TABLE2_KMH
+from rollover import Coach, Scenario
 from rollover.parameters import by_name
 from rollover.uncertainty import defaults
 from rollover.uncertainty import (DEFAULT_SPREADS, InputUncertainty, Normal, Spread, Uniform, default_uncertainty,
@@ -40,7 +46,8 @@ from rollover.uncertainty import (DEFAULT_SPREADS, InputUncertainty, Normal, Spr
 
 from .tables import html_text
 from .uncertainty_charts import band_plot, elasticity_chart, sensitivity_chart, speed_histogram
-from .uncertainty_figures import COLORS, SYMBOLS, BandPlot, ElasticityChart, SensitivityChart, SpeedHistogram
+from .uncertainty_data import empty_data, plot_data, spreads_table_html, summary_html
+from .uncertainty_figures import COLORS, BandPlot, ElasticityChart, SensitivityChart, SpeedHistogram
 from .uncertainty_worker import N_SOBOL_CVS, analysis_kwargs as _analysis_kwargs, error_text as _error_text
 from .uncertainty_worker import outcome as _outcome, worker as _worker
 
@@ -55,114 +62,6 @@ esc = html_text
 DEFAULT_N_SAMPLES = defaults.N_SAMPLES
 DEFAULT_N_V2 = defaults.N_V2
 DEFAULT_N_SOBOL_V2 = defaults.N_SOBOL_V2
-# ---- data (plain dicts of numpy arrays and strings) -------------------------------------------------
-def _kmh(x):
-    return np.asarray(to_kmh(np.asarray(x, dtype=float)), dtype=float)
-
-
-def _speed(dist, paper):
-    """One speed distribution in km/h with its point value and the paper's value (or None)."""
-    if dist is None:
-        return dict(name="V2", samples_kmh=np.array([]), nominal_kmh=math.nan, paper_kmh=paper, p05=math.nan,
-                    median=math.nan, p95=math.nan, n=0, n_invalid=0, invalid={})
-    return dict(name=dist.name, samples_kmh=_kmh(dist.finite), nominal_kmh=float(_kmh(dist.nominal)),
-                paper_kmh=paper, p05=float(_kmh(dist.p05)), median=float(_kmh(dist.median)),
-                p95=float(_kmh(dist.p95)), n=dist.n_samples, n_invalid=dist.n_invalid,
-                invalid={k: v for k, v in dist.invalid.items() if v})
-
-
-def _band(band):
-    return dict(quantity=band.quantity, dt=np.asarray(band.durations, dtype=float), p05=np.asarray(band.p05),
-                median=np.asarray(band.median), p95=np.asarray(band.p95), n=band.n_samples,
-                fraction_valid=np.asarray(band.fraction_valid))
-
-
-def _indices(names, first, total, first_conf, total_conf, kind, note):
-    return dict(kind=kind, note=note, names=list(names), S1=np.asarray(first, dtype=float),
-                ST=np.asarray(total, dtype=float), S1_conf=np.asarray(first_conf, dtype=float),
-                ST_conf=np.asarray(total_conf, dtype=float))
-
-
-def _sensitivity(result, output):
-    """Sobol' indices of ``output`` if computed, else its linearised variance shares (said in ``note``)."""
-    sob = result.sobol.get(output)
-    if sob is not None:
-        note = (f"Sobol' indices (SALib, N = {sob.n_base}, {sob.n_evaluations} runs; bars ± 95 % bootstrap "
-                f"half-width; {sob.n_invalid_blocks} invalid blocks dropped)")
-        return _indices(sob.names, sob.S1, sob.ST, sob.S1_conf, sob.ST_conf, "sobol", note)
-    shares = {k: v for k, v in result.variance_shares.get(output, {}).items() if v > 0}
-    names = list(shares)
-    zeros = np.zeros(len(names))
-    note = ("linearised variance shares (ε σ/x)²/Σ from the elasticities — the V2 sample is too small "
-            "for Sobol' indices within the tab's time budget (set 'V2 Sobol' base samples' above 0)")
-    return _indices(names, [shares[n] for n in names], [shares[n] for n in names], zeros, zeros, "shares", note)
-
-
-def plot_data(result, scenario):
-    """The tab's data from an :class:`~rollover.uncertainty.UncertaintyResult` (speeds in km/h).
-
-    Returns
-    -------
-    dict
-        ``cvs``, ``v2`` (samples [km/h], point value, paper's value, quantiles, counts), ``cvs_sens``,
-        ``v2_sens`` (indices or shares per parameter, their kind and a note), ``elasticities``
-        (``{output: {parameter: ε}}``), ``obstacle_band`` and ``two_vehicle_band`` (Δt [s], 5 %,
-        median, 95 %), ``p90``, ``p180``, ``vy0_kmh``, ``variant``, ``spreads`` and ``timings``.
-    """
-    mc = result.monte_carlo
-    paper_cvs = TABLE2_KMH["CVS2"] if scenario.coach.inertia_source == "k1" else TABLE2_KMH["CVS1"]
-    return dict(
-        cvs=_speed(mc.cvs, paper_cvs), v2=_speed(mc.v2, TABLE2_KMH["V2"]),
-        cvs_sens=_sensitivity(result, "CVS"), v2_sens=_sensitivity(result, "V2"),
-        elasticities={k: {n: float(v) for n, v in e.items() if v != 0 and n in SYMBOLS}
-                      for k, e in result.elasticities.items()},
-        obstacle_band=_band(mc.obstacle_band), two_vehicle_band=_band(mc.two_vehicle_band),
-        p90=float(mc.p_rollover_90), p180=float(mc.p_rollover_180), vy0_kmh=float(_kmh(mc.lateral_speed)),
-        variant=scenario.variant, spreads=list(result.spreads), timings=dict(result.timings),
-        inertia_source=scenario.coach.inertia_source,
-    )
-
-
-def _empty_data():
-    """Placeholder of the same shape (shown before the first computation)."""
-    speed = dict(name="", samples_kmh=np.array([]), nominal_kmh=math.nan, paper_kmh=None, p05=math.nan,
-                 median=math.nan, p95=math.nan, n=0, n_invalid=0, invalid={})
-    sens = _indices([], [], [], [], [], "shares", "")
-    band = dict(quantity="k_G", dt=np.geomspace(1e-3, 1.0, 2), p05=np.full(2, np.nan), median=np.full(2, np.nan),
-                p95=np.full(2, np.nan), n=0, fraction_valid=np.zeros(2))
-    return dict(cvs=dict(speed, name="CVS"), v2=dict(speed, name="V2"), cvs_sens=sens, v2_sens=sens,
-                elasticities={}, obstacle_band=band, two_vehicle_band=dict(band, quantity="k_Gy"), p90=math.nan,
-                p180=math.nan, vy0_kmh=math.nan, variant="", spreads=[], timings={}, inertia_source="")
-
-
-# ---- texts -------------------------------------------------------------------------------------------
-def spreads_table_html(rows):
-    """The spreads with their basis (:meth:`rollover.uncertainty.InputUncertainty.table` rows)."""
-    body = "".join(f"<tr><td>{esc(r['parameter'])} [{esc(r['unit'])}]</td><td>{esc(r['distribution'])}</td>"
-                   f"<td>{esc(r['basis'])}</td></tr>" for r in rows)
-    return ("<table class='rv-spreads'><thead><tr><th>parameter</th><th>distribution</th><th>basis</th></tr>"
-            f"</thead><tbody>{body}</tbody></table>")
-
-
-def summary_html(d, v2_pending=False):
-    """Probabilities at V_y0, invalid counts, what the V2 chart shows, and the compute time (``v2_pending``:
-    the V2 part is still being computed, and the text says so instead of its numbers)."""
-    if not d["timings"]:
-        return "<p>Not computed yet.</p>"
-    p180 = "<b data-p180-pending>still being computed</b>" if v2_pending else f"<b data-p180>{d['p180']:.3f}</b>"
-    parts = [f"<p>At V_y0 = {d['vy0_kmh']:.1f} km/h: P(90° roll, V_y0 ≥ CVS) = <b data-p90>{d['p90']:.3f}</b>, "
-             f"P(180° roll, V_y0 ≥ V2) = {p180}.</p>"]
-    for key in (("cvs",) if v2_pending else ("cvs", "v2")):
-        inv = d[key]["invalid"]
-        if inv:
-            parts.append(f"<p>{esc(d[key]['name'])}: samples not counted — "
-                         + "; ".join(f"{esc(k)}: {v}" for k, v in inv.items()) + ".</p>")
-    v2_note = "still being computed" if v2_pending else esc(d["v2_sens"]["note"])
-    parts.append(f"<p>CVS chart: {esc(d['cvs_sens']['note'])}. V2 chart: {v2_note}.</p>")
-    what = "The CVS part computed" if v2_pending else "Computed"
-    parts.append(f"<p class='rv-timing'>{what} in <span data-ms>{1e3 * d['timings'].get('total', math.nan):.0f}"
-                 "</span> ms.</p>")
-    return "".join(parts)
 
 
 #: Each figure of the tab and the report: its class and the parts of :func:`plot_data` it shows, in order.
@@ -276,7 +175,7 @@ class UncertaintyView(pn.viewable.Viewer):
         if params.get("scenario") is None:
             params["scenario"] = Scenario()
         super().__init__(**params)
-        self.data = _empty_data()
+        self.data = empty_data()
         self.result = None
         self.error = ""
         self.n_updates = 0
@@ -287,6 +186,8 @@ class UncertaintyView(pn.viewable.Viewer):
         self._following = False
         self._figures = None  # {key: TabFigure}, made when first shown
         self._slots = {}  # {key: (row, index)}: where each figure goes in the layout
+        self._turns = []  # the parts of the first view still to build, one per event-loop turn
+        self._turning = False
         self._layout = None
         self._v2_data = self.data  # what the V2 figures show (the last V2 while a new one is computed)
         self._generation = 0  # counts the analyses started; a V2 result of an older one is dropped
@@ -465,9 +366,14 @@ class UncertaintyView(pn.viewable.Viewer):
             if self._figures is None:
                 self._build_figures()
             else:
-                for key, fig in self._figures.items():
-                    if key in BAND_FIGURES or not partial:
-                        fig.update(self._figure_data(key))
+                keys = [key for key in self._figures if key in BAND_FIGURES or not partial]
+                doc = _session_document()
+                if doc is not None and not partial and len(keys) > 1:  # the CVS histogram painted first
+                    first, keys = [k for k in keys if k == BUILD_ORDER[0]], [k for k in keys if k != BUILD_ORDER[0]]
+                    self._update_figures(first)
+                    _on_session(doc, self._update_figures, keys)
+                else:
+                    self._update_figures(keys)
             p = self._panes
             p["error"].object = f"**No uncertainty analysis for these inputs:** {self.error}" if self.error else ""
             p["error"].visible = bool(self.error)
@@ -481,8 +387,13 @@ class UncertaintyView(pn.viewable.Viewer):
                     p["spreads"].object = text
                 for name in self._SPREADS:
                     text = self._basis_text(name)
-                    if p[f"basis_{name}"].object != text:
+                    if f"basis_{name}" in p and p[f"basis_{name}"].object != text:
                         p[f"basis_{name}"].object = text
+
+    def _update_figures(self, keys):
+        with pn.io.hold():
+            for key in keys:
+                self._figures[key].update(self._figure_data(key))
 
     def _show_status(self, text):
         """The status line (always in the layout: showing or hiding a pane makes the browser lay out the
@@ -516,26 +427,8 @@ class UncertaintyView(pn.viewable.Viewer):
         return self._layout
 
     def _build(self):
+        """The tab's layout; its controls and figures are added by :meth:`_in_turns`."""
         p = self._panes = {}
-        controls = []
-        for name in self._SPREADS:
-            par = self.param[name]
-            # the widget above its basis: a range's two value boxes and their arrows need the full width
-            if isinstance(par, param.Range):
-                w = pn.widgets.EditableRangeSlider.from_param(par, step=0.01, format="0[.]000",
-                                                              css_classes=[f"rv-w-u-{name}"], width=420)
-            else:
-                w = pn.widgets.FloatSlider.from_param(par, step=0.5 if name == "track_sigma" else 0.1,
-                                                      css_classes=[f"rv-w-u-{name}"], width=420)
-            p[f"basis_{name}"] = pn.pane.HTML(self._basis_text(name), sizing_mode="stretch_width", margin=(0, 10))
-            controls.append(pn.Column(w, p[f"basis_{name}"], sizing_mode="stretch_width", margin=(0, 0, 6, 0)))
-        settings = pn.FlexBox(*[pn.widgets.IntInput.from_param(self.param[k], css_classes=[f"rv-w-u-{k}"], width=220,
-                                                               description=self.param[k].doc)
-                                for k in ("n_samples", "n_v2", "n_sobol_v2")],
-                              pn.widgets.Select.from_param(self.param.component, width=220,
-                                                           css_classes=["rv-w-u-component"],
-                                                           description=self.param.component.doc),
-                              sizing_mode="stretch_width")
         p["error"] = pn.pane.Alert("", alert_type="danger", visible=False, sizing_mode="stretch_width")
         p["status"] = pn.pane.HTML('<p class="rv-u-status" role="status"></p>', sizing_mode="stretch_width")
         p["summary"] = pn.pane.HTML("", sizing_mode="stretch_width", css_classes=["rv-u-summary"])
@@ -546,18 +439,39 @@ class UncertaintyView(pn.viewable.Viewer):
             "to the parameter's bounds), each with its basis; the Monte Carlo (seeded Sobol' sample) propagates "
             "them to CVS, V2 and the k_G bands, the indices say which input matters most "
             "(the method: docs/uncertainty.md).", sizing_mode="stretch_width")
+        controls = pn.Card(title="Spreads and samples", sizing_mode="stretch_width", collapsed=False)
+        self._in_turns([lambda name=name: controls.append(self._spread_control(name)) for name in self._SPREADS]
+                       + [lambda: controls.append(self._settings_row())])
         return pn.Column(
-            intro, pn.Card(*controls, settings, title="Spreads and samples", sizing_mode="stretch_width",
-                           collapsed=False),
-            p["error"], p["status"], p["summary"], self._figure_area,
+            intro, controls, p["error"], p["status"], p["summary"], self._figure_area,
             pn.Card(p["spreads"], title="Spreads with their basis", sizing_mode="stretch_width", collapsed=True),
             sizing_mode="stretch_width", css_classes=["rv-uncertainty"])
 
+    def _spread_control(self, name):
+        """A spread's widget above its basis (a range's two value boxes and their arrows need the full width)."""
+        par = self.param[name]
+        if isinstance(par, param.Range):
+            w = pn.widgets.EditableRangeSlider.from_param(par, step=0.01, format="0[.]000",
+                                                          css_classes=[f"rv-w-u-{name}"], width=420)
+        else:
+            w = pn.widgets.FloatSlider.from_param(par, step=0.5 if name == "track_sigma" else 0.1,
+                                                  css_classes=[f"rv-w-u-{name}"], width=420)
+        basis = self._panes[f"basis_{name}"] = pn.pane.HTML(self._basis_text(name), sizing_mode="stretch_width",
+                                                            margin=(0, 10))
+        return pn.Column(w, basis, sizing_mode="stretch_width", margin=(0, 0, 6, 0))
+
+    def _settings_row(self):
+        return pn.FlexBox(*[pn.widgets.IntInput.from_param(self.param[k], css_classes=[f"rv-w-u-{k}"], width=220,
+                                                           description=self.param[k].doc)
+                            for k in ("n_samples", "n_v2", "n_sobol_v2")],
+                          pn.widgets.Select.from_param(self.param.component, width=220,
+                                                       css_classes=["rv-w-u-component"],
+                                                       description=self.param.component.doc),
+                          sizing_mode="stretch_width")
 
     def _build_figures(self):
         """The Bokeh figures (:class:`TabFigure`, sources updated in place from then on), each in a slot
-        of its size. In a served session one figure per event-loop turn, the CVS histogram first: the
-        loop is shared by every session, and the whole tab at once held it for a second or more."""
+        of its size, in :data:`BUILD_ORDER`."""
         self._figures = {}
         slots = {key: pn.Spacer(height=FIGURE_PARTS[key][0].HEIGHT, sizing_mode="stretch_width") for key in FIGURES}
         rows = [pn.Row(slots["cvs_hist"], slots["v2_hist"], sizing_mode="stretch_width"),
@@ -566,18 +480,7 @@ class UncertaintyView(pn.viewable.Viewer):
                 pn.Row(slots["obstacle_band"], slots["two_vehicle_band"], sizing_mode="stretch_width")]
         self._slots = {key: (row, list(row).index(slot)) for row in rows for key, slot in slots.items() if slot in row}
         self._figure_area[:] = rows
-        doc = _session_document()
-        if doc is None:
-            for key in BUILD_ORDER:
-                self._build_figure(key)
-            return
-
-        def build(i=0):
-            self._build_figure(BUILD_ORDER[i])
-            if i + 1 < len(BUILD_ORDER):
-                _on_session(doc, build, i + 1, delay_ms=BUILD_GAP_MS)
-
-        _on_session(doc, build)
+        self._in_turns([lambda key=key: self._build_figure(key) for key in BUILD_ORDER])
 
     def _build_figure(self, key):
         fig = self._figures[key] = build_figure(key, self._figure_data(key))
@@ -585,9 +488,31 @@ class UncertaintyView(pn.viewable.Viewer):
         row, index = self._slots[key]
         row[index] = pane
 
+    def _in_turns(self, steps):
+        """Run ``steps`` (callables) after the ones queued before: in a served session one per turn of the
+        event loop, :data:`BUILD_GAP_MS` apart; elsewhere now. The loop is shared by every session, and the
+        whole tab built in one turn held it for a second or more (another session's slider waited)."""
+        doc = _session_document()
+        if doc is None:
+            for step in steps:
+                step()
+            return
+        self._turns.extend(steps)
+        if not self._turning:
+            self._turning = True
+            _on_session(doc, self._next_turn, doc)
 
-#: Milliseconds between the figures of a first view (other sessions' events are served in between) [ms].
-BUILD_GAP_MS = 15
+    def _next_turn(self, doc):
+        if self._turns:
+            self._turns.pop(0)()
+        if self._turns:
+            _on_session(doc, self._next_turn, doc, delay_ms=BUILD_GAP_MS)
+        else:
+            self._turning = False
+
+
+#: Milliseconds between the turns of a first view (other sessions' events are served in between) [ms].
+BUILD_GAP_MS = 30
 
 
 def _on_session(doc, fn, *args, delay_ms=None):

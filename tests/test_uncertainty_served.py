@@ -84,16 +84,29 @@ def _status(view):
     return view._panes["status"].object
 
 
-def test_first_view_builds_one_figure_per_turn_the_cvs_histogram_first(served):
+def _parts(view):
+    """What the first view has built so far: its controls and figures."""
+    layout = view._layout
+    return len(layout[1].objects), list(view._figures or {})
+
+
+def test_first_view_builds_one_part_per_turn_the_controls_then_the_cvs_histogram(served):
     view, doc, pool = served
     view.update()
-    doc.run(1)
-    assert list(view._figures) == ["cvs_hist"]
-    assert _hist(view, "cvs_hist")[1].sum() == COUNTS["n_samples"]  # painted with the CVS part at once
-    doc.run(1)
-    assert list(view._figures) == list(BUILD_ORDER[:2])
-    doc.run()
-    assert sorted(view._figures) == sorted(FIGURES)
+    seen = [_parts(view)]
+    while doc.turns:
+        doc.run(1)
+        seen.append(_parts(view))
+    controls = [c for c, _ in seen]
+    figures = [f for _, f in seen]
+    assert controls[0] == 0 and controls[-1] == 7  # six spreads and the row of counts
+    assert all(0 <= b - a <= 1 for a, b in zip(controls, controls[1:]))  # at most one part per turn
+    assert all(0 <= len(b) - len(a) <= 1 for a, b in zip(figures, figures[1:]))
+    assert all(c == 7 or not f for c, f in seen)  # the controls first, then the figures
+    assert figures[-1] == list(BUILD_ORDER) and BUILD_ORDER[0] == "cvs_hist"
+    first = next(i for i, f in enumerate(figures) if f)
+    assert _hist(view, "cvs_hist")[1].sum() == COUNTS["n_samples"]  # built with the CVS part's data
+    assert sorted(figures[-1]) == sorted(FIGURES) and first == 8
 
 
 def test_a_spread_change_paints_the_cvs_part_before_the_v2_part(served):
@@ -115,12 +128,18 @@ def test_a_spread_change_paints_the_cvs_part_before_the_v2_part(served):
     v2_before = _hist(view, "v2_hist")
     assert v2_before[1].sum() == ref["v2"]["samples_kmh"].size > 0
     cvs_before = _hist(view, "cvs_hist")
+    band = view._figures["obstacle_band"].chart.band
+    band_before = np.asarray(band.data["p95"])
 
     view.cg_height_sigma = 6.0  # a spread change: the CVS histogram follows before any V2 is back
     assert len(pool.jobs) == 2
     assert not np.array_equal(_hist(view, "cvs_hist")[0], cvs_before[0])
+    np.testing.assert_array_equal(band.data["p95"], band_before)  # the other figures at the next turn
     np.testing.assert_array_equal(_hist(view, "v2_hist")[0], v2_before[0])  # the last V2 until the new one
     assert view.v2_pending and "still being computed" in _status(view)
+    doc.run()
+    assert not np.array_equal(band.data["p95"], band_before)
+    np.testing.assert_array_equal(_hist(view, "v2_hist")[0], v2_before[0])
     pool.finish(1)
     doc.run()
     np.testing.assert_array_equal(view.data["v2"]["samples_kmh"], _analysis(view)["v2"]["samples_kmh"])
