@@ -7,12 +7,14 @@ commit unpacked with ``git archive``, in a second server process) and drives hea
 
 * first-tab slider: V_y0 set on the first tab → its highlighted curve's data painted (the baseline);
 * Uncertainty tab shown: V_y0 → the k_G band's median painted, and the CG-height σ → the CVS
-  histogram painted (inputs ``--gap`` ms apart: the whole analysis takes ~0.5 s);
+  histogram painted (the tab computes the CVS part in the session and paints that histogram first;
+  the V2 part follows from the worker process; inputs ``--gap`` ms apart);
 
 then, each in a new session: its first view (click → CVS histogram painted with data; the first one of
-the process apart, it imports what the tab needs), and the wait of another session: one session opens
-the tab while a second, on its first tab, moves V_y0 150 ms later; the second's slider → paint time.
-Medians and ratios to the first-tab slider; no asserts (shared, noisy machine).
+the process apart: it may find the worker process and the imports not yet warmed), and the wait of
+another session: one session opens the tab while a second, on its first tab, moves V_y0 150 ms later;
+the second's slider → paint time. Medians and ratios to the first-tab slider; no asserts (shared,
+noisy machine).
 
     python benchmarks/bench_uncertainty_tab.py [--baseline /tmp/old-checkout] [--samples 12]
 """

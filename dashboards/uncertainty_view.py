@@ -44,6 +44,7 @@ from rollover.uncertainty import defaults
 from rollover.uncertainty import (DEFAULT_SPREADS, InputUncertainty, Normal, Spread, Uniform, default_uncertainty,
                                   uncertainty_analysis)
 
+from .scheduler import TEXT_DELAY_MS
 from .tables import html_text
 from .uncertainty_charts import band_plot, elasticity_chart, sensitivity_chart, speed_histogram
 from .uncertainty_data import empty_data, plot_data, spreads_table_html, summary_html
@@ -188,6 +189,7 @@ class UncertaintyView(pn.viewable.Viewer):
         self._slots = {}  # {key: (row, index)}: where each figure goes in the layout
         self._turns = []  # the parts of the first view still to build, one per event-loop turn
         self._turning = False
+        self._rest_generation = 0  # the deferred rest of a whole update (see _push)
         self._layout = None
         self._v2_data = self.data  # what the V2 figures show (the last V2 while a new one is computed)
         self._generation = 0  # counts the analyses started; a V2 result of an older one is dropped
@@ -359,41 +361,57 @@ class UncertaintyView(pn.viewable.Viewer):
         return self._v2_data if key in V2_FIGURES else self.data
 
     def _push(self, partial=False):
-        """Show :attr:`data`: the figures' sources assigned in place (only the bands after a partial update)."""
+        """Show :attr:`data`: the figures' sources assigned in place (only the bands after a partial update).
+
+        In a served session a whole update paints the CVS histogram now and the other figures and the
+        texts :data:`~dashboards.scheduler.TEXT_DELAY_MS` later (as the dashboard's other tabs do with
+        their text): the browser paints the histogram first, not after laying out every figure and pane."""
         if self._layout is None:
             return
+        doc = _session_document()
+        first_only = doc is not None and not partial and bool(self._figures)
         with pn.io.hold():
             if self._figures is None:
                 self._build_figures()
+            elif first_only:
+                self._update_figures([key for key in self._figures if key == BUILD_ORDER[0]])
             else:
-                keys = [key for key in self._figures if key in BAND_FIGURES or not partial]
-                doc = _session_document()
-                if doc is not None and not partial and len(keys) > 1:  # the CVS histogram painted first
-                    first, keys = [k for k in keys if k == BUILD_ORDER[0]], [k for k in keys if k != BUILD_ORDER[0]]
-                    self._update_figures(first)
-                    _on_session(doc, self._update_figures, keys)
-                else:
-                    self._update_figures(keys)
-            p = self._panes
-            p["error"].object = f"**No uncertainty analysis for these inputs:** {self.error}" if self.error else ""
-            p["error"].visible = bool(self.error)
-            self._show_status(V2_PENDING_TEXT if self.v2_pending else "")
-            text = summary_html(self.data, v2_pending=self.v2_pending)
-            if p["summary"].object != text:
-                p["summary"].object = text
-            if not partial:
-                text = spreads_table_html(self.data["spreads"])
-                if p["spreads"].object != text:
-                    p["spreads"].object = text
-                for name in self._SPREADS:
-                    text = self._basis_text(name)
-                    if f"basis_{name}" in p and p[f"basis_{name}"].object != text:
-                        p[f"basis_{name}"].object = text
+                self._update_figures([key for key in self._figures if key in BAND_FIGURES or not partial])
+            if not first_only:
+                self._push_texts(partial)
+        if first_only:
+            self._rest_generation += 1
+            _on_session(doc, self._push_rest, self._rest_generation, delay_ms=TEXT_DELAY_MS)
+
+    def _push_rest(self, generation):
+        """The figures other than the CVS histogram and the texts of a whole update (unless a newer one
+        has rescheduled them)."""
+        if generation != self._rest_generation:
+            return
+        with pn.io.hold():
+            self._update_figures([key for key in self._figures if key != BUILD_ORDER[0]])
+            self._push_texts(False)
 
     def _update_figures(self, keys):
-        with pn.io.hold():
-            for key in keys:
-                self._figures[key].update(self._figure_data(key))
+        for key in keys:
+            self._figures[key].update(self._figure_data(key))
+
+    def _push_texts(self, partial):
+        p = self._panes
+        p["error"].object = f"**No uncertainty analysis for these inputs:** {self.error}" if self.error else ""
+        p["error"].visible = bool(self.error)
+        self._show_status(V2_PENDING_TEXT if self.v2_pending else "")
+        text = summary_html(self.data, v2_pending=self.v2_pending)
+        if p["summary"].object != text:
+            p["summary"].object = text
+        if not partial:
+            text = spreads_table_html(self.data["spreads"])
+            if p["spreads"].object != text:
+                p["spreads"].object = text
+            for name in self._SPREADS:
+                text = self._basis_text(name)
+                if f"basis_{name}" in p and p[f"basis_{name}"].object != text:
+                    p[f"basis_{name}"].object = text
 
     def _show_status(self, text):
         """The status line (always in the layout: showing or hiding a pane makes the browser lay out the

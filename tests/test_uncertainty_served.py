@@ -134,11 +134,11 @@ def test_a_spread_change_paints_the_cvs_part_before_the_v2_part(served):
     view.cg_height_sigma = 6.0  # a spread change: the CVS histogram follows before any V2 is back
     assert len(pool.jobs) == 2
     assert not np.array_equal(_hist(view, "cvs_hist")[0], cvs_before[0])
-    np.testing.assert_array_equal(band.data["p95"], band_before)  # the other figures at the next turn
+    np.testing.assert_array_equal(band.data["p95"], band_before)  # the other figures a moment later
     np.testing.assert_array_equal(_hist(view, "v2_hist")[0], v2_before[0])  # the last V2 until the new one
-    assert view.v2_pending and "still being computed" in _status(view)
     doc.run()
     assert not np.array_equal(band.data["p95"], band_before)
+    assert view.v2_pending and "still being computed" in _status(view)
     np.testing.assert_array_equal(_hist(view, "v2_hist")[0], v2_before[0])
     pool.finish(1)
     doc.run()
