@@ -50,7 +50,8 @@ from .uncertainty_charts import band_plot, elasticity_chart, sensitivity_chart, 
 from .uncertainty_data import empty_data, plot_data, spreads_table_html, summary_html
 from .uncertainty_figures import COLORS, BandPlot, ElasticityChart, SensitivityChart, SpeedHistogram
 from .uncertainty_worker import N_SOBOL_CVS, analysis_kwargs as _analysis_kwargs, error_text as _error_text
-from .uncertainty_worker import outcome as _outcome, worker as _worker
+from .uncertainty_worker import on_session as _on_session, outcome as _outcome, warm_later as _warm_later
+from .uncertainty_worker import worker as _worker
 
 __all__ = ["UncertaintyView", "plot_data", "speed_histogram", "sensitivity_chart", "elasticity_chart", "band_plot",
            "static_models", "build_figure", "spreads_table_html", "FIGURES", "DEFAULT_N_SAMPLES", "DEFAULT_N_V2",
@@ -243,10 +244,11 @@ class UncertaintyView(pn.viewable.Viewer):
         """Bring the analysis up to date with the scenario and the controls, and show it (when shown).
 
         Only the impact changed: the bands and probabilities, here and now. Otherwise, in a served session,
-        the CVS part (CVS, its indices, the k_G bands, P(90°); a few tens of ms) here and now, and the whole
-        analysis with the §3.2 V2 in the worker process, shown when it arrives unless a newer change has
-        superseded it (:meth:`wait` blocks until then); elsewhere the whole analysis here. Returns
-        :attr:`data` (in a served session, the data shown so far)."""
+        the CVS part (CVS, its indices, the k_G bands, P(90°)) here and now if it is small (up to
+        :data:`CVS_IN_SESSION_MAX_SAMPLES` samples: a few tens of ms), else in the worker process first;
+        then the whole analysis with the §3.2 V2 in the worker, shown when it arrives unless a newer
+        change has superseded it (:meth:`wait` blocks until then). Elsewhere the whole analysis here.
+        Returns :attr:`data` (in a served session, the data shown so far)."""
         t0 = time.perf_counter()
         self._follow_body_height()
         request = self._analysis_request()
@@ -255,16 +257,22 @@ class UncertaintyView(pn.viewable.Viewer):
             return self.data
         self._supersede_v2()
         doc = _session_document()
-        if doc is None or not (request["n_v2"] or request["n_sobol_v2"]):
+        wants_v2 = bool(request["n_v2"] or request["n_sobol_v2"])
+        here = request["n_samples"] <= CVS_IN_SESSION_MAX_SAMPLES
+        if doc is None or (here and not wants_v2):
             self._show(request, *self._compute(request), t0)
             return self.data
-        result, error = self._compute(dict(request, n_v2=0, n_sobol_v2=0))
-        if result is not None:
-            self._v2_generation = self._generation
-            self._idle.clear()
-        self._show(request, result, error, t0)
-        if result is not None:
-            self._submit_v2(doc, request, self._generation, t0)
+        generation = self._v2_generation = self._generation
+        self._idle.clear()
+        cvs_part = dict(request, n_v2=0, n_sobol_v2=0)
+        if here:
+            self._cvs_arrived(doc, request, generation, *self._compute(cvs_part), t0)
+            return self.data
+        self._show_status("Computing the analysis for the new inputs…")
+        if wants_v2:
+            self._submit(doc, cvs_part, lambda *outcome: self._cvs_arrived(doc, request, generation, *outcome, t0))
+        else:
+            self._submit(doc, request, lambda *outcome: self._v2_arrived(request, generation, *outcome, t0))
         return self.data
 
     def wait(self, timeout=None):
@@ -272,8 +280,8 @@ class UncertaintyView(pn.viewable.Viewer):
         return self._idle.wait(timeout)
 
     def _supersede_v2(self):
-        """A new analysis starts: the V2 part in flight, if any, is cancelled if it has not started yet and
-        in any case never shown (its generation is no longer the current one)."""
+        """A new analysis starts: the one in flight, if any, is cancelled if the worker has not started it
+        and in any case never shown (its generation is no longer the current one)."""
         self._generation += 1
         if self._v2_future is not None:
             self._v2_future.cancel()
@@ -281,37 +289,59 @@ class UncertaintyView(pn.viewable.Viewer):
         self._v2_generation = None
         self._idle.set()
 
-    def _submit_v2(self, doc, request, generation, t0):
-        """The whole analysis of ``request`` in the worker process; its result back on the session."""
+    def _submit(self, doc, request, then):
+        """The analysis of ``request`` in the worker process; ``then(result, error)`` on the session."""
         def arrived(future):  # on the pool's thread: only hand the outcome over to the session
             outcome = (None, "") if future.cancelled() else _outcome(future)
-            _on_session(doc, self._v2_arrived, request, generation, *outcome, t0)
+            _on_session(doc, then, *outcome)
 
         try:
             future = _worker().submit(uncertainty_analysis, request["coach"], request["uncertainty"],
                                       **_analysis_kwargs(request))
         except Exception as exc:  # noqa: BLE001 - e.g. a worker that died: say so, never a dead tab
-            self._v2_arrived(request, generation, None, f"Uncertainty analysis failed: {type(exc).__name__}: {exc}", t0)
+            then(None, f"Uncertainty analysis failed: {type(exc).__name__}: {exc}")
             return
         self._v2_future = future
         future.add_done_callback(arrived)
 
-    def _v2_arrived(self, request, generation, result, error, t0):
-        """The worker's analysis of ``request``: shown unless superseded; at the impact of now (V_y0 may
-        have moved meanwhile, which only the bands and the probabilities depend on)."""
+    def _current(self, generation):
+        """True if ``generation`` is the analysis in flight (else it was superseded: counted, dropped)."""
         if generation != self._v2_generation:
             self.n_superseded += 1
+            return False
+        return True
+
+    def _cvs_arrived(self, doc, request, generation, result, error, t0):
+        """The CVS part of ``request``: shown (unless superseded), then the whole analysis in the worker."""
+        if not self._current(generation):
+            return
+        if result is None:
+            self._v2_generation = None
+            self._idle.set()
+            self._show(request, None, error, t0)
+            return
+        self._show(*self._at_now(request, result, error), t0)
+        self._submit(doc, request, lambda *outcome: self._v2_arrived(request, generation, *outcome, t0))
+
+    def _v2_arrived(self, request, generation, result, error, t0):
+        """The worker's whole analysis of ``request``: shown unless superseded."""
+        if not self._current(generation):
             return
         self._v2_future = None
         self._v2_generation = None
-        now = self._analysis_request()
-        if result is not None and now["key"] == request["key"] and now["impact_key"] != request["impact_key"]:
-            try:
-                result, request = result.at_impact(now["coach"], **now["impact"]), now
-            except (ValueError, RuntimeError) as exc:
-                result, error = None, _error_text(exc)
-        self._show(request, result, error, t0, counted=False)
+        self._show(*self._at_now(request, result, error), t0, counted=False)
         self._idle.set()
+
+    def _at_now(self, request, result, error):
+        """(request, result, error) at the impact of now: V_y0 (or Δt, §2.2) may have moved while the
+        worker computed, which only the bands and the probabilities depend on."""
+        now = self._analysis_request()
+        if result is None or now["key"] != request["key"] or now["impact_key"] == request["impact_key"]:
+            return request, result, error
+        try:
+            return now, result.at_impact(now["coach"], **now["impact"]), error
+        except (ValueError, RuntimeError) as exc:
+            return request, None, _error_text(exc)
 
     def _analysis_request(self):
         """Everything the analysis reads, copied on the session's thread (the worker never reads params)."""
@@ -529,43 +559,10 @@ class UncertaintyView(pn.viewable.Viewer):
             self._turning = False
 
 
+#: The largest CVS part computed on the session's thread (1024 samples: ~25 ms; more goes to the worker) [-].
+CVS_IN_SESSION_MAX_SAMPLES = 4096
 #: Milliseconds between the turns of a first view (other sessions' events are served in between) [ms].
 BUILD_GAP_MS = 30
-
-
-def _on_session(doc, fn, *args, delay_ms=None):
-    """Run ``fn(*args)`` on the session's event loop with its document current: at the next turn
-    (``Document.add_next_tick_callback``, safe from any thread; Panel, "Set Up Manual Threading") or
-    after ``delay_ms`` (from the loop's thread only)."""
-    def run():
-        with set_curdoc(doc):
-            fn(*args)
-
-    if delay_ms is None:
-        doc.add_next_tick_callback(run)
-    else:
-        doc.add_timeout_callback(run, delay_ms)
-
-
-def _warm_later():
-    """A few seconds after the server's first session (not during it: it would compete with the page),
-    in a background thread: start the worker process and import here what the CVS part needs (SciPy,
-    SALib and pandas, ~1.3 s), so that the tab's first opening waits for neither."""
-    global _WARMING
-    if _WARMING is None:
-        _WARMING = threading.Timer(WARM_AFTER_S, _warm)
-        _WARMING.daemon = True
-        _WARMING.start()
-
-
-def _warm():
-    _worker()
-    uncertainty_analysis(Coach.paper(), lateral_speed=0.0, n_samples=64, n_v2=0, n_sobol=32, n_sobol_v2=0)
-
-
-_WARMING = None
-#: Seconds after the first session at which the worker process and the imports are warmed [s].
-WARM_AFTER_S = 4.0
 
 
 def _session_document():

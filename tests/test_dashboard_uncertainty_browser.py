@@ -126,12 +126,18 @@ def _ms(page):
     return loc.first.inner_text() if loc.count() else None
 
 
+def _v2(page):
+    """The V2 histogram's counts: they change only when a whole analysis (with V2) is shown."""
+    return (page.evaluate(HIST_JS, "uncertainty:V2_hist") or {}).get("top")
+
+
 def test_another_session_is_served_while_the_analysis_runs(page, browser):
     """One session recomputes a heavy analysis (65,536 samples, 4,096 for V2, 1,024 V2 Sobol' base samples);
     a second session's slider move is answered before that analysis is shown (the server's event loop is
-    not held)."""
+    not held: so large a CVS part is computed in the worker process too)."""
     page.locator(".bk-tab", has_text="Uncertainty").first.click()
-    _wait(lambda: _ms(page) is not None, "the first analysis was not shown", 60)
+    _wait(lambda: _ms(page) is not None and _v2(page) and sum(_v2(page)) > 0, "the first analysis was not shown", 60)
+    _wait(lambda: page.locator("[data-p180]").count() > 0, "P(180° roll) was not shown", 30)
     other = browser.new_page(viewport={"width": 1400, "height": 1000})
     try:
         other.goto(f"{page.base}/app")
@@ -140,7 +146,7 @@ def test_another_session_is_served_while_the_analysis_runs(page, browser):
         before = other.evaluate(CURVE_JS, "obstacle_vy0:current")
         other.evaluate(SET_JS, ["rv-w-lateral_speed", 27.0])  # a first move (the session's first update)
         _wait(lambda: other.evaluate(CURVE_JS, "obstacle_vy0:current") != before, "the other session is not live", 60)
-        shown = _ms(page)
+        shown = _v2(page)
         before = other.evaluate(CURVE_JS, "obstacle_vy0:current")
         page.evaluate(SET_JS, ["rv-w-u-n_samples", 65536])
         page.evaluate(SET_JS, ["rv-w-u-n_v2", 4096])
@@ -149,8 +155,9 @@ def test_another_session_is_served_while_the_analysis_runs(page, browser):
         other.evaluate(SET_JS, ["rv-w-lateral_speed", 31.0])
         _wait(lambda: other.evaluate(CURVE_JS, "obstacle_vy0:current") != before,
               "the other session's curve did not follow its slider", 60)
-        assert _ms(page) == shown, "the other session was answered only after the analysis had finished"
-        _wait(lambda: _ms(page) != shown, "the heavy analysis was never shown", 120)
+        assert _v2(page) == shown, "the other session was answered only after the analysis had finished"
+        _wait(lambda: _v2(page) != shown, "the heavy analysis was never shown", 120)
+        _wait(lambda: page.locator("[data-p180]").count() > 0, "the tab still says V2 is being computed", 30)
     finally:
         other.close()
     assert page.errors == []

@@ -182,3 +182,18 @@ def test_a_vy0_move_while_v2_is_computed_is_shown_at_once_and_v2_arrives_at_the_
     assert view.data["vy0_kmh"] == pytest.approx(40.0)
     assert view.data["p180"] == ref["p180"]
     np.testing.assert_array_equal(view.data["obstacle_band"]["median"], ref["obstacle_band"]["median"])
+
+
+def test_a_large_cvs_part_is_computed_in_the_worker_too(served):
+    """Beyond CVS_IN_SESSION_MAX_SAMPLES the CVS part would hold the event loop: it goes to the worker first."""
+    view, doc, pool = served
+    view.n_samples = 2 * uv.CVS_IN_SESSION_MAX_SAMPLES
+    assert len(pool.jobs) == 1 and pool.jobs[0][3]["n_v2"] == 0  # the CVS part, not computed here
+    assert view.n_updates == 0 and "Computing the analysis" in _status(view)
+    pool.finish(0)
+    doc.run()
+    assert _hist(view, "cvs_hist")[1].sum() == view.n_samples and view.v2_pending
+    assert len(pool.jobs) == 2 and pool.jobs[1][3]["n_v2"] == COUNTS["n_v2"]  # then the whole analysis
+    pool.finish(1)
+    doc.run()
+    assert not view.v2_pending and _hist(view, "v2_hist")[1].sum() == COUNTS["n_v2"]
