@@ -487,9 +487,16 @@ class UncertaintyView(pn.viewable.Viewer):
             "to the parameter's bounds), each with its basis; the Monte Carlo (seeded Sobol' sample) propagates "
             "them to CVS, V2 and the k_G bands, the indices say which input matters most "
             "(the method: docs/uncertainty.md).", sizing_mode="stretch_width")
-        controls = pn.Card(title="Spreads and samples", sizing_mode="stretch_width", collapsed=False)
+        # the card keeps about its final height while its controls arrive (the figures below do not jump)
+        controls = pn.Card(title="Spreads and samples", sizing_mode="stretch_width", collapsed=False,
+                           min_height=CONTROLS_HEIGHT)
+
+        def last_control():
+            controls.append(self._settings_row())
+            controls.min_height = None
+
         self._in_turns([lambda name=name: controls.append(self._spread_control(name)) for name in self._SPREADS]
-                       + [lambda: controls.append(self._settings_row())])
+                       + [last_control])
         return pn.Column(
             intro, controls, p["error"], p["status"], p["summary"], self._figure_area,
             pn.Card(p["spreads"], title="Spreads with their basis", sizing_mode="stretch_width", collapsed=True),
@@ -528,7 +535,9 @@ class UncertaintyView(pn.viewable.Viewer):
                 pn.Row(slots["obstacle_band"], slots["two_vehicle_band"], sizing_mode="stretch_width")]
         self._slots = {key: (row, list(row).index(slot)) for row in rows for key, slot in slots.items() if slot in row}
         self._figure_area[:] = rows
-        self._in_turns([lambda key=key: self._build_figure(key) for key in BUILD_ORDER])
+        steps = [lambda key=key: self._build_figure(key) for key in BUILD_ORDER]
+        self._in_turns(steps[:1], first=True)  # the CVS histogram before the controls still to come
+        self._in_turns(steps[1:])
 
     def _build_figure(self, key):
         fig = self._figures[key] = build_figure(key, self._figure_data(key))
@@ -536,16 +545,19 @@ class UncertaintyView(pn.viewable.Viewer):
         row, index = self._slots[key]
         row[index] = pane
 
-    def _in_turns(self, steps):
-        """Run ``steps`` (callables) after the ones queued before: in a served session one per turn of the
-        event loop, :data:`BUILD_GAP_MS` apart; elsewhere now. The loop is shared by every session, and the
+    def _in_turns(self, steps, first=False):
+        """Run ``steps`` (callables) after the ones queued before (``first``: before them): in a served
+        session one per turn of the event loop, :data:`BUILD_GAP_MS` apart; elsewhere now. The loop is shared by every session, and the
         whole tab built in one turn held it for a second or more (another session's slider waited)."""
         doc = _session_document()
         if doc is None:
             for step in steps:
                 step()
             return
-        self._turns.extend(steps)
+        if first:
+            self._turns[:0] = steps
+        else:
+            self._turns.extend(steps)
         if not self._turning:
             self._turning = True
             _on_session(doc, self._next_turn, doc)
@@ -561,6 +573,8 @@ class UncertaintyView(pn.viewable.Viewer):
 
 #: The largest CVS part computed on the session's thread (1024 samples: ~25 ms; more goes to the worker) [-].
 CVS_IN_SESSION_MAX_SAMPLES = 4096
+#: About the height of the card of controls [px] (kept while they are built).
+CONTROLS_HEIGHT = 620
 #: Milliseconds between the turns of a first view (other sessions' events are served in between) [ms].
 BUILD_GAP_MS = 30
 

@@ -90,7 +90,7 @@ def _parts(view):
     return len(layout[1].objects), list(view._figures or {})
 
 
-def test_first_view_builds_one_part_per_turn_the_controls_then_the_cvs_histogram(served):
+def test_first_view_builds_one_part_per_turn_the_cvs_histogram_first(served):
     view, doc, pool = served
     view.update()
     seen = [_parts(view)]
@@ -99,14 +99,13 @@ def test_first_view_builds_one_part_per_turn_the_controls_then_the_cvs_histogram
         seen.append(_parts(view))
     controls = [c for c, _ in seen]
     figures = [f for _, f in seen]
-    assert controls[0] == 0 and controls[-1] == 7  # six spreads and the row of counts
+    assert seen[:2] == [(0, []), (0, ["cvs_hist"])]  # the CVS histogram at the first turn, with its data
+    assert _hist(view, "cvs_hist")[1].sum() == COUNTS["n_samples"]
     assert all(0 <= b - a <= 1 for a, b in zip(controls, controls[1:]))  # at most one part per turn
     assert all(0 <= len(b) - len(a) <= 1 for a, b in zip(figures, figures[1:]))
-    assert all(c == 7 or not f for c, f in seen)  # the controls first, then the figures
-    assert figures[-1] == list(BUILD_ORDER) and BUILD_ORDER[0] == "cvs_hist"
-    first = next(i for i, f in enumerate(figures) if f)
-    assert _hist(view, "cvs_hist")[1].sum() == COUNTS["n_samples"]  # built with the CVS part's data
-    assert sorted(figures[-1]) == sorted(FIGURES) and first == 8
+    assert all(c == 7 or len(f) <= 1 for c, f in seen)  # then the six spreads and the counts, then the rest
+    assert controls[-1] == 7 and figures[-1] == list(BUILD_ORDER) and sorted(BUILD_ORDER) == sorted(FIGURES)
+    assert view._layout[1].min_height is None  # the card's reserved height released
 
 
 def test_a_spread_change_paints_the_cvs_part_before_the_v2_part(served):
