@@ -8,15 +8,15 @@ plain data (:func:`plot_data`, :mod:`dashboards.uncertainty_data`) to the source
 (:mod:`dashboards.uncertainty_figures`) in place, under ``pn.io.hold()``. A V_y0, Δt or §2.2 change
 recomputes only the k_G bands and the probabilities (``UncertaintyResult.at_impact``: ~10 ms). In a
 served session a change of the vehicle, the spreads or the counts computes the CVS part (CVS, its
-indices, the bands, P(90°): ~25 ms) on the session's thread and paints it at once, the CVS histogram
-first and the other figures at the next turn of the event loop; the whole analysis with the §3.2 V2
-(~0.1 s) runs in the worker process (:mod:`dashboards.uncertainty_worker`; a thread
+indices, the bands, P(90°): ~25 ms at 1,024 samples; above 4,096 in the worker too) on the session's
+thread and paints the CVS histogram at once, the other figures and the texts ``TEXT_DELAY_MS`` later;
+the whole analysis with the §3.2 V2 (~0.1 s) runs in the worker process (:mod:`dashboards.uncertainty_worker`; a thread
 would hold the GIL that the server's one event loop, shared by every session, needs), and its result
 comes back with ``Document.add_next_tick_callback`` (Bokeh's thread-safe entry; Panel, "Set Up Manual
 Threading"). Until then the tab says in words that V2 is still being computed and the V2 figures show
 the last V2. Every analysis has a generation number: a V2 result of a superseded one is dropped, never
-painted (and cancelled if the worker has not started it). The first view builds the controls and then
-the figures (the CVS histogram first) one per turn of the event loop, so that no turn holds it for long.
+painted (and cancelled if the worker has not started it). The first view builds the CVS histogram,
+then the controls, then the other figures, one per turn of the event loop, so that no turn holds it long.
 Outside a server (a notebook, the tests) everything is computed and built in the caller's thread. The
 dashboard calls :meth:`update` only while the tab is shown (its stale/deferred mechanism); hidden,
 nothing is computed. The worker process and the CVS part's imports (SciPy, SALib, ~1.3 s) are warmed
@@ -36,7 +36,6 @@ from types import SimpleNamespace
 import numpy as np
 import panel as pn
 import param
-from panel.io.state import set_curdoc
 
 from rollover import Coach, Scenario
 from rollover.parameters import by_name
