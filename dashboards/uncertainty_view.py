@@ -4,16 +4,23 @@
 Panel's data-store pattern) and holds the spreads as its own parameters (σ or range, each with the
 basis of its default shown beside it), the sample counts and the §2.2 band component. Its
 :meth:`~UncertaintyView.update` runs :func:`rollover.uncertainty.uncertainty_analysis` and assigns
-plain data (:func:`plot_data`) to the sources of plain Bokeh figures (:mod:`dashboards.uncertainty_figures`)
-in place, under ``pn.io.hold()``. A V_y0, Δt or §2.2 change recomputes only the k_G bands and the
-probabilities (``UncertaintyResult.at_impact``, on the session's thread: ~20 ms); a change of the
-vehicle, the spreads or the counts runs the whole analysis (~0.5 s) in a worker process, so the
-server's event loop, shared by every session, stays free (a thread would still hold the GIL): first
-the CVS part (the CVS figures, the bands, P(90°)), then the §3.2 V2 part, each pushed back onto the
-session with ``Document.add_next_tick_callback`` (Bokeh's thread-safe entry; Panel, "Set Up Manual
-Threading"); a change that arrives meanwhile supersedes the V2 part.
-Outside a server (a notebook, the tests) it computes in the caller's thread. The dashboard calls
-:meth:`update` only while the tab is shown (its stale/deferred mechanism); hidden, nothing is computed.
+plain data (:func:`plot_data`, :mod:`dashboards.uncertainty_data`) to the sources of plain Bokeh figures
+(:mod:`dashboards.uncertainty_figures`) in place, under ``pn.io.hold()``. A V_y0, Δt or §2.2 change
+recomputes only the k_G bands and the probabilities (``UncertaintyResult.at_impact``: ~10 ms). In a
+served session a change of the vehicle, the spreads or the counts computes the CVS part (CVS, its
+indices, the bands, P(90°): ~25 ms at 1,024 samples; above 4,096 in the worker too) on the session's
+thread and paints the CVS histogram at once, the other figures and the texts ``TEXT_DELAY_MS`` later;
+the whole analysis with the §3.2 V2 (~0.1 s) runs in the worker process (:mod:`dashboards.uncertainty_worker`; a thread
+would hold the GIL that the server's one event loop, shared by every session, needs), and its result
+comes back with ``Document.add_next_tick_callback`` (Bokeh's thread-safe entry; Panel, "Set Up Manual
+Threading"). Until then the tab says in words that V2 is still being computed and the V2 figures show
+the last V2. Every analysis has a generation number: a V2 result of a superseded one is dropped, never
+painted (and cancelled if the worker has not started it). The first view builds the CVS histogram,
+then the controls, then the other figures, one per turn of the event loop, so that no turn holds it long.
+Outside a server (a notebook, the tests) everything is computed and built in the caller's thread. The
+dashboard calls :meth:`update` only while the tab is shown (its stale/deferred mechanism); hidden,
+nothing is computed. The worker process and the CVS part's imports (SciPy, SALib, ~1.3 s) are warmed
+in a background thread a few seconds after the server's first session.
 
 The figures are pure functions of :func:`plot_data` (:data:`FIGURE_PARTS`), so the report
 (:func:`static_models`) draws the same figures; the teaching notes draw them with HoloViews
@@ -29,20 +36,21 @@ from types import SimpleNamespace
 import numpy as np
 import panel as pn
 import param
-from panel.io.state import set_curdoc
 
-from rollover import Coach, Scenario, to_kmh
-from rollover.paper import TABLE2_KMH
+from rollover import Coach, Scenario
 from rollover.parameters import by_name
 from rollover.uncertainty import defaults
 from rollover.uncertainty import (DEFAULT_SPREADS, InputUncertainty, Normal, Spread, Uniform, default_uncertainty,
                                   uncertainty_analysis)
 
+from .scheduler import TEXT_DELAY_MS
 from .tables import html_text
 from .uncertainty_charts import band_plot, elasticity_chart, sensitivity_chart, speed_histogram
-from .uncertainty_figures import COLORS, SYMBOLS, BandPlot, ElasticityChart, SensitivityChart, SpeedHistogram
+from .uncertainty_data import empty_data, plot_data, spreads_table_html, summary_html
+from .uncertainty_figures import COLORS, BandPlot, ElasticityChart, SensitivityChart, SpeedHistogram
 from .uncertainty_worker import N_SOBOL_CVS, analysis_kwargs as _analysis_kwargs, error_text as _error_text
-from .uncertainty_worker import outcome as _outcome, worker as _worker
+from .uncertainty_worker import on_session as _on_session, outcome as _outcome, warm_later as _warm_later
+from .uncertainty_worker import worker as _worker
 
 __all__ = ["UncertaintyView", "plot_data", "speed_histogram", "sensitivity_chart", "elasticity_chart", "band_plot",
            "static_models", "build_figure", "spreads_table_html", "FIGURES", "DEFAULT_N_SAMPLES", "DEFAULT_N_V2",
@@ -55,110 +63,6 @@ esc = html_text
 DEFAULT_N_SAMPLES = defaults.N_SAMPLES
 DEFAULT_N_V2 = defaults.N_V2
 DEFAULT_N_SOBOL_V2 = defaults.N_SOBOL_V2
-# ---- data (plain dicts of numpy arrays and strings) -------------------------------------------------
-def _kmh(x):
-    return np.asarray(to_kmh(np.asarray(x, dtype=float)), dtype=float)
-
-
-def _speed(dist, paper):
-    """One speed distribution in km/h with its point value and the paper's value (or None)."""
-    if dist is None:
-        return dict(name="V2", samples_kmh=np.array([]), nominal_kmh=math.nan, paper_kmh=paper, p05=math.nan,
-                    median=math.nan, p95=math.nan, n=0, n_invalid=0, invalid={})
-    return dict(name=dist.name, samples_kmh=_kmh(dist.finite), nominal_kmh=float(_kmh(dist.nominal)),
-                paper_kmh=paper, p05=float(_kmh(dist.p05)), median=float(_kmh(dist.median)),
-                p95=float(_kmh(dist.p95)), n=dist.n_samples, n_invalid=dist.n_invalid,
-                invalid={k: v for k, v in dist.invalid.items() if v})
-
-
-def _band(band):
-    return dict(quantity=band.quantity, dt=np.asarray(band.durations, dtype=float), p05=np.asarray(band.p05),
-                median=np.asarray(band.median), p95=np.asarray(band.p95), n=band.n_samples,
-                fraction_valid=np.asarray(band.fraction_valid))
-
-
-def _indices(names, first, total, first_conf, total_conf, kind, note):
-    return dict(kind=kind, note=note, names=list(names), S1=np.asarray(first, dtype=float),
-                ST=np.asarray(total, dtype=float), S1_conf=np.asarray(first_conf, dtype=float),
-                ST_conf=np.asarray(total_conf, dtype=float))
-
-
-def _sensitivity(result, output):
-    """Sobol' indices of ``output`` if computed, else its linearised variance shares (said in ``note``)."""
-    sob = result.sobol.get(output)
-    if sob is not None:
-        note = (f"Sobol' indices (SALib, N = {sob.n_base}, {sob.n_evaluations} runs; bars ± 95 % bootstrap "
-                f"half-width; {sob.n_invalid_blocks} invalid blocks dropped)")
-        return _indices(sob.names, sob.S1, sob.ST, sob.S1_conf, sob.ST_conf, "sobol", note)
-    shares = {k: v for k, v in result.variance_shares.get(output, {}).items() if v > 0}
-    names = list(shares)
-    zeros = np.zeros(len(names))
-    note = ("linearised variance shares (ε σ/x)²/Σ from the elasticities — the V2 sample is too small "
-            "for Sobol' indices within the tab's time budget (set 'V2 Sobol' base samples' above 0)")
-    return _indices(names, [shares[n] for n in names], [shares[n] for n in names], zeros, zeros, "shares", note)
-
-
-def plot_data(result, scenario):
-    """The tab's data from an :class:`~rollover.uncertainty.UncertaintyResult` (speeds in km/h).
-
-    Returns
-    -------
-    dict
-        ``cvs``, ``v2`` (samples [km/h], point value, paper's value, quantiles, counts), ``cvs_sens``,
-        ``v2_sens`` (indices or shares per parameter, their kind and a note), ``elasticities``
-        (``{output: {parameter: ε}}``), ``obstacle_band`` and ``two_vehicle_band`` (Δt [s], 5 %,
-        median, 95 %), ``p90``, ``p180``, ``vy0_kmh``, ``variant``, ``spreads`` and ``timings``.
-    """
-    mc = result.monte_carlo
-    paper_cvs = TABLE2_KMH["CVS2"] if scenario.coach.inertia_source == "k1" else TABLE2_KMH["CVS1"]
-    return dict(
-        cvs=_speed(mc.cvs, paper_cvs), v2=_speed(mc.v2, TABLE2_KMH["V2"]),
-        cvs_sens=_sensitivity(result, "CVS"), v2_sens=_sensitivity(result, "V2"),
-        elasticities={k: {n: float(v) for n, v in e.items() if v != 0 and n in SYMBOLS}
-                      for k, e in result.elasticities.items()},
-        obstacle_band=_band(mc.obstacle_band), two_vehicle_band=_band(mc.two_vehicle_band),
-        p90=float(mc.p_rollover_90), p180=float(mc.p_rollover_180), vy0_kmh=float(_kmh(mc.lateral_speed)),
-        variant=scenario.variant, spreads=list(result.spreads), timings=dict(result.timings),
-        inertia_source=scenario.coach.inertia_source,
-    )
-
-
-def _empty_data():
-    """Placeholder of the same shape (shown before the first computation)."""
-    speed = dict(name="", samples_kmh=np.array([]), nominal_kmh=math.nan, paper_kmh=None, p05=math.nan,
-                 median=math.nan, p95=math.nan, n=0, n_invalid=0, invalid={})
-    sens = _indices([], [], [], [], [], "shares", "")
-    band = dict(quantity="k_G", dt=np.geomspace(1e-3, 1.0, 2), p05=np.full(2, np.nan), median=np.full(2, np.nan),
-                p95=np.full(2, np.nan), n=0, fraction_valid=np.zeros(2))
-    return dict(cvs=dict(speed, name="CVS"), v2=dict(speed, name="V2"), cvs_sens=sens, v2_sens=sens,
-                elasticities={}, obstacle_band=band, two_vehicle_band=dict(band, quantity="k_Gy"), p90=math.nan,
-                p180=math.nan, vy0_kmh=math.nan, variant="", spreads=[], timings={}, inertia_source="")
-
-
-# ---- texts -------------------------------------------------------------------------------------------
-def spreads_table_html(rows):
-    """The spreads with their basis (:meth:`rollover.uncertainty.InputUncertainty.table` rows)."""
-    body = "".join(f"<tr><td>{esc(r['parameter'])} [{esc(r['unit'])}]</td><td>{esc(r['distribution'])}</td>"
-                   f"<td>{esc(r['basis'])}</td></tr>" for r in rows)
-    return ("<table class='rv-spreads'><thead><tr><th>parameter</th><th>distribution</th><th>basis</th></tr>"
-            f"</thead><tbody>{body}</tbody></table>")
-
-
-def summary_html(d):
-    """Probabilities at V_y0, invalid counts, what the V2 chart shows, and the compute time."""
-    if not d["timings"]:
-        return "<p>Not computed yet.</p>"
-    parts = [f"<p>At V_y0 = {d['vy0_kmh']:.1f} km/h: P(90° roll, V_y0 ≥ CVS) = <b data-p90>{d['p90']:.3f}</b>, "
-             f"P(180° roll, V_y0 ≥ V2) = <b data-p180>{d['p180']:.3f}</b>.</p>"]
-    for key in ("cvs", "v2"):
-        inv = d[key]["invalid"]
-        if inv:
-            parts.append(f"<p>{esc(d[key]['name'])}: samples not counted — "
-                         + "; ".join(f"{esc(k)}: {v}" for k, v in inv.items()) + ".</p>")
-    parts.append(f"<p>CVS chart: {esc(d['cvs_sens']['note'])}. V2 chart: {esc(d['v2_sens']['note'])}.</p>")
-    parts.append(f"<p class='rv-timing'>Computed in <span data-ms>{1e3 * d['timings'].get('total', math.nan):.0f}"
-                 "</span> ms.</p>")
-    return "".join(parts)
 
 
 #: Each figure of the tab and the report: its class and the parts of :func:`plot_data` it shows, in order.
@@ -174,8 +78,13 @@ FIGURE_PARTS = {
 FIGURES = tuple(FIGURE_PARTS)
 #: The figures that depend on the impact (V_y0, Δt, §2.2); the others only on the vehicle and the spreads.
 BAND_FIGURES = ("obstacle_band", "two_vehicle_band")
-#: The figures that need the §3.2 V2 (computed after the CVS ones when the spreads change).
-V2_FIGURES = ("v2_hist", "v2_sens", "elasticities")
+#: The figures that need the §3.2 V2 samples (computed after the CVS ones; until then they show the last V2).
+V2_FIGURES = ("v2_hist", "v2_sens")
+#: The order in which a served session's first view builds the figures, one per event-loop turn.
+BUILD_ORDER = ("cvs_hist", "obstacle_band", "cvs_sens", "two_vehicle_band", "elasticities", "v2_hist", "v2_sens")
+#: Said on the tab while the V2 part is computed.
+V2_PENDING_TEXT = ("V2 (§3.2, 180° roll) is still being computed: its histogram, its indices and P(180° roll) "
+                   "follow in a moment; the CVS figures, the k_G bands and P(90° roll) are up to date.")
 
 
 class TabFigure:
@@ -267,7 +176,7 @@ class UncertaintyView(pn.viewable.Viewer):
         if params.get("scenario") is None:
             params["scenario"] = Scenario()
         super().__init__(**params)
-        self.data = _empty_data()
+        self.data = empty_data()
         self.result = None
         self.error = ""
         self.n_updates = 0
@@ -277,14 +186,21 @@ class UncertaintyView(pn.viewable.Viewer):
         self.stale = True
         self._following = False
         self._figures = None  # {key: TabFigure}, made when first shown
+        self._slots = {}  # {key: (row, index)}: where each figure goes in the layout
+        self._turns = []  # the parts of the first view still to build, one per event-loop turn
+        self._turning = False
+        self._rest_generation = 0  # the deferred rest of a whole update (see _push)
         self._layout = None
-        self._running = None  # the background analysis (a Future) while it runs
-        self._again = False  # a change arrived while it ran: update once more when it ends
+        self._v2_data = self.data  # what the V2 figures show (the last V2 while a new one is computed)
+        self._generation = 0  # counts the analyses started; a V2 result of an older one is dropped
+        self._v2_generation = None  # the analysis whose V2 part is being computed in the worker
+        self._v2_future = None
+        self.n_superseded = 0  # V2 results dropped because a newer change had superseded them
         self._idle = threading.Event()
         self._idle.set()
         self.param.watch(self._on_settings, list(self._SPREADS + self._SETTINGS))
         if _session_document() is not None:
-            _warm_worker()
+            _warm_later()
 
     # ---- the spreads --------------------------------------------------------------------------
     def uncertainty(self):
@@ -318,65 +234,113 @@ class UncertaintyView(pn.viewable.Viewer):
                 self._following = False
 
     # ---- compute -----------------------------------------------------------------------------
+    @property
+    def v2_pending(self):
+        """True while the §3.2 V2 part of the shown analysis is still being computed (a served session)."""
+        return self._v2_generation is not None
+
     def update(self):
         """Bring the analysis up to date with the scenario and the controls, and show it (when shown).
 
-        Only the impact changed: the bands and probabilities, here and now. Otherwise the whole analysis:
-        in a served session in a background thread (this returns at once; :meth:`wait` blocks until it has
-        been shown), else here. Returns :attr:`data` (in a served session, the data shown so far)."""
-        if self._running is not None:
-            self._again = True  # the running analysis ends with a second, up-to-date update
-            return self.data
+        Only the impact changed: the bands and probabilities, here and now. Otherwise, in a served session,
+        the CVS part (CVS, its indices, the k_G bands, P(90°)) here and now if it is small (up to
+        :data:`CVS_IN_SESSION_MAX_SAMPLES` samples: a few tens of ms), else in the worker process first;
+        then the whole analysis with the §3.2 V2 in the worker, shown when it arrives unless a newer
+        change has superseded it (:meth:`wait` blocks until then). Elsewhere the whole analysis here.
+        Returns :attr:`data` (in a served session, the data shown so far)."""
         t0 = time.perf_counter()
         self._follow_body_height()
         request = self._analysis_request()
         if self.result is not None and request["key"] == self._result_key:
-            self._finish(request, *self._compute(request, partial=True), t0=t0)
+            self._show(request, *self._compute(request, partial=True), t0, partial=True)
             return self.data
+        self._supersede_v2()
         doc = _session_document()
-        if doc is None:
-            self._finish(request, *self._compute(request), t0=t0)
+        wants_v2 = bool(request["n_v2"] or request["n_sobol_v2"])
+        here = request["n_samples"] <= CVS_IN_SESSION_MAX_SAMPLES
+        if doc is None or (here and not wants_v2):
+            self._show(request, *self._compute(request), t0)
             return self.data
+        generation = self._v2_generation = self._generation
         self._idle.clear()
+        cvs_part = dict(request, n_v2=0, n_sobol_v2=0)
+        if here:
+            self._cvs_arrived(doc, request, generation, *self._compute(cvs_part), t0)
+            return self.data
         self._show_status("Computing the analysis for the new inputs…")
-
-        def push(fn, *args):
-            def apply():
-                with set_curdoc(doc):
-                    fn(*args)
-            doc.add_next_tick_callback(apply)  # the thread-safe way onto the session's document
-
-        def submit(req, then):
-            try:
-                future = _worker().submit(uncertainty_analysis, req["coach"], req["uncertainty"],
-                                          **_analysis_kwargs(req))
-            except Exception as exc:  # noqa: BLE001 - e.g. a worker that died: say so, never a dead tab
-                push(self._finish, request, None, f"Uncertainty analysis failed: {type(exc).__name__}: {exc}", t0)
-                return None
-            future.add_done_callback(lambda f: then(*_outcome(f)))
-            return future
-
-        def after_quick(result, error):
-            if self._again:  # superseded by a newer change: start that one instead of this V2 part
-                push(self._restart)
-                return
-            push(self._show_quick, request, result, error)
-            submit(request, lambda result, error: push(self._finish, request, result, error, t0))
-
-        if request["n_v2"] or request["n_sobol_v2"]:  # the CVS part first: a few tens of ms
-            self._running = submit(dict(request, n_v2=0, n_sobol_v2=0), after_quick) or self._running
+        if wants_v2:
+            self._submit(doc, cvs_part, lambda *outcome: self._cvs_arrived(doc, request, generation, *outcome, t0))
         else:
-            self._running = submit(request, lambda result, error: push(self._finish, request, result, error, t0))
+            self._submit(doc, request, lambda *outcome: self._v2_arrived(request, generation, *outcome, t0))
         return self.data
 
-    def _restart(self):
-        self._running = None
-        self._again = False
-        self.update()
-
     def wait(self, timeout=None):
-        """Block until a background analysis has been shown (tests, scripts). True if it has."""
+        """Block until the V2 part of a served analysis has been shown (tests, scripts). True if it has."""
         return self._idle.wait(timeout)
+
+    def _supersede_v2(self):
+        """A new analysis starts: the one in flight, if any, is cancelled if the worker has not started it
+        and in any case never shown (its generation is no longer the current one)."""
+        self._generation += 1
+        if self._v2_future is not None:
+            self._v2_future.cancel()
+        self._v2_future = None
+        self._v2_generation = None
+        self._idle.set()
+
+    def _submit(self, doc, request, then):
+        """The analysis of ``request`` in the worker process; ``then(result, error)`` on the session."""
+        def arrived(future):  # on the pool's thread: only hand the outcome over to the session
+            outcome = (None, "") if future.cancelled() else _outcome(future)
+            _on_session(doc, then, *outcome)
+
+        try:
+            future = _worker().submit(uncertainty_analysis, request["coach"], request["uncertainty"],
+                                      **_analysis_kwargs(request))
+        except Exception as exc:  # noqa: BLE001 - e.g. a worker that died: say so, never a dead tab
+            then(None, f"Uncertainty analysis failed: {type(exc).__name__}: {exc}")
+            return
+        self._v2_future = future
+        future.add_done_callback(arrived)
+
+    def _current(self, generation):
+        """True if ``generation`` is the analysis in flight (else it was superseded: counted, dropped)."""
+        if generation != self._v2_generation:
+            self.n_superseded += 1
+            return False
+        return True
+
+    def _cvs_arrived(self, doc, request, generation, result, error, t0):
+        """The CVS part of ``request``: shown (unless superseded), then the whole analysis in the worker."""
+        if not self._current(generation):
+            return
+        if result is None:
+            self._v2_generation = None
+            self._idle.set()
+            self._show(request, None, error, t0)
+            return
+        self._show(*self._at_now(request, result, error), t0)
+        self._submit(doc, request, lambda *outcome: self._v2_arrived(request, generation, *outcome, t0))
+
+    def _v2_arrived(self, request, generation, result, error, t0):
+        """The worker's whole analysis of ``request``: shown unless superseded."""
+        if not self._current(generation):
+            return
+        self._v2_future = None
+        self._v2_generation = None
+        self._show(*self._at_now(request, result, error), t0, counted=False)
+        self._idle.set()
+
+    def _at_now(self, request, result, error):
+        """(request, result, error) at the impact of now: V_y0 (or Δt, §2.2) may have moved while the
+        worker computed, which only the bands and the probabilities depend on."""
+        now = self._analysis_request()
+        if result is None or now["key"] != request["key"] or now["impact_key"] == request["impact_key"]:
+            return request, result, error
+        try:
+            return now, result.at_impact(now["coach"], **now["impact"]), error
+        except (ValueError, RuntimeError) as exc:
+            return request, None, _error_text(exc)
 
     def _analysis_request(self):
         """Everything the analysis reads, copied on the session's thread (the worker never reads params)."""
@@ -386,6 +350,7 @@ class UncertaintyView(pn.viewable.Viewer):
                     n_samples=self.n_samples, n_v2=self.n_v2, n_sobol_v2=self.n_sobol_v2, seed=self.seed,
                     impact=dict(lateral_speed=s.lateral_speed, variant=s.variant, friction=s.friction,
                                 component=self.component, durations=np.geomspace(lo, hi, 60)),
+                    impact_key=(s.lateral_speed, s.variant, s.friction, self.component, lo, hi),
                     scenario=SimpleNamespace(variant=s.variant, coach=SimpleNamespace(
                         inertia_source=s.coach.inertia_source)))
 
@@ -398,35 +363,21 @@ class UncertaintyView(pn.viewable.Viewer):
         except (ValueError, RuntimeError) as exc:
             return None, _error_text(exc)
 
-    def _show_quick(self, request, result, error):
-        """The CVS part of a running analysis: the CVS figures and the bands now, the V2 ones to follow."""
-        if result is None or self._figures is None:
-            return
-        data = plot_data(result, request["scenario"])
-        with pn.io.hold():
-            for key in FIGURES:
-                if key not in V2_FIGURES:
-                    self._figures[key].update(data)
-            self._show_status("Computing V2 (§3.2): its histogram, indices and P(180° roll) follow…")
-
-    def _finish(self, request, result, error, t0):
-        partial = self._running is None and result is not None and request["key"] == self._result_key
+    def _show(self, request, result, error, t0, partial=False, counted=True):
+        """Take ``result`` (None: keep the last one) and ``error`` as the analysis shown, and show them."""
         self.error = error
         if result is not None:
             self.result = result
             self._result_key = request["key"]
             self.data = plot_data(result, request["scenario"])
-            self.n_partial_updates += partial
-        self.n_updates += 1
+            if not self.v2_pending:
+                self._v2_data = self.data
+        if counted:
+            self.n_updates += 1
+            self.n_partial_updates += partial and result is not None
         self.stale = False
-        self._running = None
         self._push(partial)
         self.last_seconds = time.perf_counter() - t0
-        if self._again:
-            self._again = False
-            self.update()
-        if self._running is None:
-            self._idle.set()
 
     def _speeds_key(self):
         """What the speed distributions, elasticities and Sobol' indices depend on (not the impact)."""
@@ -434,41 +385,72 @@ class UncertaintyView(pn.viewable.Viewer):
         return (tuple(coach.to_dict()["parameters"].items()),
                 tuple(getattr(self, k) for k in self._SPREADS + ("n_samples", "n_v2", "n_sobol_v2", "seed")))
 
+    def _figure_data(self, key):
+        """The data figure ``key`` shows: the V2 ones keep the last V2 while a new one is computed."""
+        return self._v2_data if key in V2_FIGURES else self.data
+
     def _push(self, partial=False):
-        """Show :attr:`data`: the figures' sources assigned in place (only the bands after a partial update)."""
+        """Show :attr:`data`: the figures' sources assigned in place (only the bands after a partial update).
+
+        In a served session a whole update paints the CVS histogram now and the other figures and the
+        texts :data:`~dashboards.scheduler.TEXT_DELAY_MS` later (as the dashboard's other tabs do with
+        their text): the browser paints the histogram first, not after laying out every figure and pane."""
         if self._layout is None:
             return
+        doc = _session_document()
+        first_only = doc is not None and not partial and bool(self._figures)
         with pn.io.hold():
             if self._figures is None:
                 self._build_figures()
+            elif first_only:
+                self._update_figures([key for key in self._figures if key == BUILD_ORDER[0]])
             else:
-                for key, fig in self._figures.items():
-                    if key in BAND_FIGURES or not partial:
-                        fig.update(self.data)
-            p = self._panes
-            p["error"].object = f"**No uncertainty analysis for these inputs:** {self.error}" if self.error else ""
-            p["error"].visible = bool(self.error)
-            self._show_status("")
-            text = summary_html(self.data)
-            if p["summary"].object != text:
-                p["summary"].object = text
-            if not partial:
-                text = spreads_table_html(self.data["spreads"])
-                if p["spreads"].object != text:
-                    p["spreads"].object = text
-                for name in self._SPREADS:
-                    text = self._basis_text(name)
-                    if p[f"basis_{name}"].object != text:
-                        p[f"basis_{name}"].object = text
+                self._update_figures([key for key in self._figures if key in BAND_FIGURES or not partial])
+            if not first_only:
+                self._push_texts(partial)
+        if first_only:
+            self._rest_generation += 1
+            _on_session(doc, self._push_rest, self._rest_generation, delay_ms=TEXT_DELAY_MS)
+
+    def _push_rest(self, generation):
+        """The figures other than the CVS histogram and the texts of a whole update (unless a newer one
+        has rescheduled them)."""
+        if generation != self._rest_generation:
+            return
+        with pn.io.hold():
+            self._update_figures([key for key in self._figures if key != BUILD_ORDER[0]])
+            self._push_texts(False)
+
+    def _update_figures(self, keys):
+        for key in keys:
+            self._figures[key].update(self._figure_data(key))
+
+    def _push_texts(self, partial):
+        p = self._panes
+        p["error"].object = f"**No uncertainty analysis for these inputs:** {self.error}" if self.error else ""
+        p["error"].visible = bool(self.error)
+        self._show_status(V2_PENDING_TEXT if self.v2_pending else "")
+        text = summary_html(self.data, v2_pending=self.v2_pending)
+        if p["summary"].object != text:
+            p["summary"].object = text
+        if not partial:
+            text = spreads_table_html(self.data["spreads"])
+            if p["spreads"].object != text:
+                p["spreads"].object = text
+            for name in self._SPREADS:
+                text = self._basis_text(name)
+                if f"basis_{name}" in p and p[f"basis_{name}"].object != text:
+                    p[f"basis_{name}"].object = text
 
     def _show_status(self, text):
+        """The status line (always in the layout: showing or hiding a pane makes the browser lay out the
+        whole tab again)."""
         if self._layout is None:
             return
-        html = f'<p class="rv-u-status" role="status">{esc(text)}</p>' if text else ""
+        html = f'<p class="rv-u-status" role="status">{esc(text)}</p>'
         pane = self._panes["status"]
         if pane.object != html:
             pane.object = html
-        pane.visible = bool(text)
 
     def _on_settings(self, *events):
         if self._following:
@@ -492,28 +474,10 @@ class UncertaintyView(pn.viewable.Viewer):
         return self._layout
 
     def _build(self):
+        """The tab's layout; its controls and figures are added by :meth:`_in_turns`."""
         p = self._panes = {}
-        controls = []
-        for name in self._SPREADS:
-            par = self.param[name]
-            # the widget above its basis: a range's two value boxes and their arrows need the full width
-            if isinstance(par, param.Range):
-                w = pn.widgets.EditableRangeSlider.from_param(par, step=0.01, format="0[.]000",
-                                                              css_classes=[f"rv-w-u-{name}"], width=420)
-            else:
-                w = pn.widgets.FloatSlider.from_param(par, step=0.5 if name == "track_sigma" else 0.1,
-                                                      css_classes=[f"rv-w-u-{name}"], width=420)
-            p[f"basis_{name}"] = pn.pane.HTML(self._basis_text(name), sizing_mode="stretch_width", margin=(0, 10))
-            controls.append(pn.Column(w, p[f"basis_{name}"], sizing_mode="stretch_width", margin=(0, 0, 6, 0)))
-        settings = pn.FlexBox(*[pn.widgets.IntInput.from_param(self.param[k], css_classes=[f"rv-w-u-{k}"], width=220,
-                                                               description=self.param[k].doc)
-                                for k in ("n_samples", "n_v2", "n_sobol_v2")],
-                              pn.widgets.Select.from_param(self.param.component, width=220,
-                                                           css_classes=["rv-w-u-component"],
-                                                           description=self.param.component.doc),
-                              sizing_mode="stretch_width")
         p["error"] = pn.pane.Alert("", alert_type="danger", visible=False, sizing_mode="stretch_width")
-        p["status"] = pn.pane.HTML("", visible=False, sizing_mode="stretch_width")
+        p["status"] = pn.pane.HTML('<p class="rv-u-status" role="status"></p>', sizing_mode="stretch_width")
         p["summary"] = pn.pane.HTML("", sizing_mode="stretch_width", css_classes=["rv-u-summary"])
         p["spreads"] = pn.pane.HTML("", sizing_mode="stretch_width", css_classes=["rv-u-spreads"])
         self._figure_area = pn.Column(sizing_mode="stretch_width", css_classes=["rv-u-figures"])
@@ -522,40 +486,96 @@ class UncertaintyView(pn.viewable.Viewer):
             "to the parameter's bounds), each with its basis; the Monte Carlo (seeded Sobol' sample) propagates "
             "them to CVS, V2 and the k_G bands, the indices say which input matters most "
             "(the method: docs/uncertainty.md).", sizing_mode="stretch_width")
+        # the card keeps about its final height while its controls arrive (the figures below do not jump)
+        controls = pn.Card(title="Spreads and samples", sizing_mode="stretch_width", collapsed=False,
+                           min_height=CONTROLS_HEIGHT)
+
+        def last_control():
+            controls.append(self._settings_row())
+            controls.min_height = None
+
+        self._in_turns([lambda name=name: controls.append(self._spread_control(name)) for name in self._SPREADS]
+                       + [last_control])
         return pn.Column(
-            intro, pn.Card(*controls, settings, title="Spreads and samples", sizing_mode="stretch_width",
-                           collapsed=False),
-            p["error"], p["status"], p["summary"], self._figure_area,
+            intro, controls, p["error"], p["status"], p["summary"], self._figure_area,
             pn.Card(p["spreads"], title="Spreads with their basis", sizing_mode="stretch_width", collapsed=True),
             sizing_mode="stretch_width", css_classes=["rv-uncertainty"])
 
+    def _spread_control(self, name):
+        """A spread's widget above its basis (a range's two value boxes and their arrows need the full width)."""
+        par = self.param[name]
+        if isinstance(par, param.Range):
+            w = pn.widgets.EditableRangeSlider.from_param(par, step=0.01, format="0[.]000",
+                                                          css_classes=[f"rv-w-u-{name}"], width=420)
+        else:
+            w = pn.widgets.FloatSlider.from_param(par, step=0.5 if name == "track_sigma" else 0.1,
+                                                  css_classes=[f"rv-w-u-{name}"], width=420)
+        basis = self._panes[f"basis_{name}"] = pn.pane.HTML(self._basis_text(name), sizing_mode="stretch_width",
+                                                            margin=(0, 10))
+        return pn.Column(w, basis, sizing_mode="stretch_width", margin=(0, 0, 6, 0))
+
+    def _settings_row(self):
+        return pn.FlexBox(*[pn.widgets.IntInput.from_param(self.param[k], css_classes=[f"rv-w-u-{k}"], width=220,
+                                                           description=self.param[k].doc)
+                            for k in ("n_samples", "n_v2", "n_sobol_v2")],
+                          pn.widgets.Select.from_param(self.param.component, width=220,
+                                                       css_classes=["rv-w-u-component"],
+                                                       description=self.param.component.doc),
+                          sizing_mode="stretch_width")
 
     def _build_figures(self):
-        """The Bokeh figures (:class:`TabFigure`, sources updated in place from then on)."""
-        self._figures = {key: build_figure(key, self.data) for key in FIGURES}
-        panes = {key: pn.pane.Bokeh(fig.figure, sizing_mode="stretch_width", css_classes=[f"rv-u-{key}"])
-                 for key, fig in self._figures.items()}
-        self._panes.update(panes)
-        self._figure_area[:] = [
-            pn.Row(panes["cvs_hist"], panes["v2_hist"], sizing_mode="stretch_width"),
-            pn.Row(panes["cvs_sens"], panes["v2_sens"], sizing_mode="stretch_width"),
-            panes["elasticities"],
-            pn.Row(panes["obstacle_band"], panes["two_vehicle_band"], sizing_mode="stretch_width")]
+        """The Bokeh figures (:class:`TabFigure`, sources updated in place from then on), each in a slot
+        of its size, in :data:`BUILD_ORDER`."""
+        self._figures = {}
+        slots = {key: pn.Spacer(height=FIGURE_PARTS[key][0].HEIGHT, sizing_mode="stretch_width") for key in FIGURES}
+        rows = [pn.Row(slots["cvs_hist"], slots["v2_hist"], sizing_mode="stretch_width"),
+                pn.Row(slots["cvs_sens"], slots["v2_sens"], sizing_mode="stretch_width"),
+                pn.Row(slots["elasticities"], sizing_mode="stretch_width"),
+                pn.Row(slots["obstacle_band"], slots["two_vehicle_band"], sizing_mode="stretch_width")]
+        self._slots = {key: (row, list(row).index(slot)) for row in rows for key, slot in slots.items() if slot in row}
+        self._figure_area[:] = rows
+        steps = [lambda key=key: self._build_figure(key) for key in BUILD_ORDER]
+        self._in_turns(steps[:1], first=True)  # the CVS histogram before the controls still to come
+        self._in_turns(steps[1:])
+
+    def _build_figure(self, key):
+        fig = self._figures[key] = build_figure(key, self._figure_data(key))
+        pane = self._panes[key] = pn.pane.Bokeh(fig.figure, sizing_mode="stretch_width", css_classes=[f"rv-u-{key}"])
+        row, index = self._slots[key]
+        row[index] = pane
+
+    def _in_turns(self, steps, first=False):
+        """Run ``steps`` (callables) after the ones queued before (``first``: before them): in a served
+        session one per turn of the event loop, :data:`BUILD_GAP_MS` apart; elsewhere now. The loop is shared by every session, and the
+        whole tab built in one turn held it for a second or more (another session's slider waited)."""
+        doc = _session_document()
+        if doc is None:
+            for step in steps:
+                step()
+            return
+        if first:
+            self._turns[:0] = steps
+        else:
+            self._turns.extend(steps)
+        if not self._turning:
+            self._turning = True
+            _on_session(doc, self._next_turn, doc)
+
+    def _next_turn(self, doc):
+        if self._turns:
+            self._turns.pop(0)()
+        if self._turns:
+            _on_session(doc, self._next_turn, doc, delay_ms=BUILD_GAP_MS)
+        else:
+            self._turning = False
 
 
-def _warm_worker():
-    """Start the worker process a few seconds after the server's first session (not during it: its
-    imports would compete with the page), so that the tab's first opening does not wait for it."""
-    global _WARMING
-    if _WARMING is None:
-        _WARMING = threading.Timer(WARM_AFTER_S, _worker)
-        _WARMING.daemon = True
-        _WARMING.start()
-
-
-_WARMING = None
-#: Seconds after the first session at which the worker process is started [s].
-WARM_AFTER_S = 8.0
+#: The largest CVS part computed on the session's thread (1024 samples: ~25 ms; more goes to the worker) [-].
+CVS_IN_SESSION_MAX_SAMPLES = 4096
+#: About the height of the card of controls [px] (kept while they are built).
+CONTROLS_HEIGHT = 620
+#: Milliseconds between the turns of a first view (other sessions' events are served in between) [ms].
+BUILD_GAP_MS = 30
 
 
 def _session_document():
