@@ -18,6 +18,8 @@ for a slider value).
 """
 from __future__ import annotations
 
+import base64
+import binascii
 import logging
 import math
 import numbers
@@ -33,7 +35,8 @@ from . import panel_compat as compat
 
 __all__ = ["SLIDERS", "KmhSlider", "slider", "choice", "duration_input", "INERTIA_OPTIONS", "InputGuard",
            "number_check", "index_check", "option_check", "slider_checks", "label_name_unit", "sliders_of",
-           "declaration", "sidebar_cards", "value_box", "typed_slider", "duration_check", "DURATION_ORDER"]
+           "declaration", "sidebar_cards", "value_box", "typed_slider", "duration_check", "DURATION_ORDER",
+           "bounded_number_check", "range_check", "upload_check", "widget_checks", "UNCHECKED_WIDGETS", "control_name"]
 
 log = logging.getLogger(__name__)
 
@@ -161,6 +164,98 @@ def choices_check(label, options, max_items):
     return check
 
 
+def bounded_number_check(label, lo=None, hi=None, whole=False):
+    """A check of a client's number for a control labelled ``label`` ("Name [unit]") within ``[lo, hi]``
+    (either may be None), a whole number if ``whole``: the message names the control and its unit."""
+    name, unit = label_name_unit(label)
+    unit_text = "" if unit in ("", "-") else f" {unit}"
+    kind = "a whole number" if whole else "a number"
+
+    def check(value):
+        if isinstance(value, bool) or not isinstance(value, numbers.Real):
+            return f"{name} must be {kind}{unit_text and ' in' + unit_text} (got {value!r})"
+        if not math.isfinite(value):
+            return f"{name} must be a finite number{unit_text and ' in' + unit_text} (got {value!r})"
+        if whole and value != int(value):
+            return f"{name} must be a whole number{unit_text and ' in' + unit_text} (got {_num(value)})"
+        if (lo is not None and value < lo) or (hi is not None and value > hi):
+            lo_t, hi_t = ("-inf" if lo is None else _num(lo)), ("inf" if hi is None else _num(hi))
+            return f"{name} must lie in [{lo_t}, {hi_t}]{unit_text} (got {_num(value)}{unit_text})"
+        return None
+    return check
+
+
+def range_check(label, lo, hi):
+    """A check of a client's (low, high) pair for a range control: two numbers in ``[lo, hi]``, low ≤ high."""
+    name, unit = label_name_unit(label)
+    unit_text = "" if unit in ("", "-") else f" {unit}"
+    end = bounded_number_check(label, lo, hi)
+
+    def check(value):
+        if not isinstance(value, (list, tuple)) or len(value) != 2:
+            return f"{name} must be two numbers (low, high){unit_text and ' in' + unit_text} (got {value!r})"
+        msg = end(value[0]) or end(value[1])
+        if msg:
+            return msg
+        if value[0] > value[1]:
+            return f"{name}: the low end must not exceed the high end (got {_num(value[0])} > {_num(value[1])}{unit_text})"
+        return None
+    return check
+
+
+def upload_check(label):
+    """A check of a client's file upload: base64 data of a file that is not empty."""
+    def check(value):
+        if not isinstance(value, str):
+            return f"{label}: the page sent no file data (got {type(value).__name__})"
+        if not value:
+            return f"{label}: the file is empty (0 bytes)"
+        try:
+            base64.b64decode(value, validate=True)
+        except (binascii.Error, ValueError):
+            return f"{label}: the page sent file data that is not base64 (the file was not read)"
+        return None
+    return check
+
+
+def control_name(widget):
+    """A name for a control without a label: its ``rv-w-KEY`` class as words ("Vehicle upload"), else its type."""
+    key = next((c[len("rv-w-"):] for c in (widget.css_classes or []) if c.startswith("rv-w-")), "")
+    return key.replace("_", " ").replace("-", " ").strip().capitalize() or type(widget).__name__
+
+
+#: Widgets that send no value a check could refuse (clicks are events; text is display only).
+UNCHECKED_WIDGETS = (pn.widgets.Button, pn.widgets.FileDownload, pn.widgets.StaticText)
+
+
+def widget_checks(widget, label=None, bounds=None):
+    """Client-value checks made from the widget itself (its type, ``start``/``end``, options), for a control
+    with no declaration of its own (the Uncertainty tab's spreads and counts, the motion player, the
+    vehicle upload, an editable slider's boxes). ``bounds``: (lo, hi) to use instead of the widget's own
+    (a range slider's fixed ends). Returns ``{Bokeh property: check}``; empty for a widget not checked."""
+    label = label or widget.name or control_name(widget)
+    if isinstance(widget, pn.widgets.FileInput):
+        return {"value": upload_check(label)}
+    if isinstance(widget, pn.widgets.Checkbox):
+        return {"active": lambda v: None if isinstance(v, bool) else f"{label_name_unit(label)[0]}: "
+                                                                     f"on or off is expected (got {v!r})"}
+    if isinstance(widget, pn.widgets.RadioButtonGroup):
+        return {"active": index_check(label_name_unit(label)[0], lambda: len(widget.options))}
+    if isinstance(widget, pn.widgets.Select):
+        return {"value": option_check(label_name_unit(label)[0], lambda: widget.labels)}
+    if isinstance(widget, (pn.widgets.EditableRangeSlider, pn.widgets.RangeSlider)):
+        lo, hi = bounds or (getattr(widget, "fixed_start", None), getattr(widget, "fixed_end", None))
+        check = range_check(label, widget.start if lo is None else lo, widget.end if hi is None else hi)
+        return {"value": check, "value_throttled": check}
+    if isinstance(widget, (pn.widgets.Player, pn.widgets.IntSlider, pn.widgets.IntInput, pn.widgets.FloatSlider,
+                           pn.widgets.FloatInput)):
+        lo, hi = bounds or (widget.start, widget.end)
+        whole = isinstance(widget, (pn.widgets.Player, pn.widgets.IntSlider, pn.widgets.IntInput))
+        check = bounded_number_check(label, lo, hi, whole=whole)
+        return {"value": check, "value_throttled": check}
+    return {}
+
+
 class InputGuard:
     """Checks what a client sends to the guarded widgets: a refused value gives a message, never a traceback.
 
@@ -192,6 +287,34 @@ class InputGuard:
         self.widgets.append(widget)
         self._checks[id(widget)] = checks
         return widget
+
+    def guards(self, widget):
+        """Whether ``widget`` is guarded."""
+        return id(widget) in self._checks
+
+    def cover(self, layout):
+        """Guard every widget of ``layout`` not guarded yet with :func:`widget_checks` (an editable range
+        slider's boxes and slider with its label and fixed ends), so a control added to any view is guarded
+        without a hand list. Returns the number of widgets it guarded now."""
+        found = [w for w in layout.select(pn.widgets.Widget) if not isinstance(w, UNCHECKED_WIDGETS)]
+        owner = {}
+        for w in found:
+            if isinstance(w, pn.widgets.CompositeWidget):
+                for part in w._composite.select(pn.widgets.Widget):
+                    owner.setdefault(id(part), w)
+        added = 0
+        for w in found:
+            if self.guards(w):
+                continue
+            parent = owner.get(id(w))
+            if parent is not None:
+                bounds = (getattr(parent, "fixed_start", None), getattr(parent, "fixed_end", None))
+                checks = widget_checks(w, label=parent.name, bounds=bounds if None not in bounds else None)
+            else:
+                checks = widget_checks(w)
+            self.add(w, checks)
+            added += 1
+        return added
 
     def _set(self, text):
         if text != self.message:

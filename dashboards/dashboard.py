@@ -124,6 +124,7 @@ class RolloverDashboard(pn.viewable.Viewer):
         self.param.watch(self._on_preset, "preset")
         self.refresh(all_tabs=not sch.lazy)
         sch.initial = False
+        self.input_guard.cover(self._layout)  # every control without its own checks (lazy tabs: on opening)
 
     # ---- construction ---------------------------------------------------------------------------
     def _build_views(self):
@@ -322,9 +323,12 @@ class RolloverDashboard(pn.viewable.Viewer):
             self._uncertainty_embedded = self.uncertainty_view.active = True
             if self.scheduler.is_stale(self.uncertainty_view):
                 self.scheduler.update(self.uncertainty_view)
+            self.input_guard.cover(self.uncertainty_view.__panel__())
             return self.uncertainty_view
         FAM.family(key)  # a ValueError naming the keys for an unknown one
-        return pn.Column(*self._family_parts(key), sizing_mode="stretch_width")
+        column = pn.Column(*self._family_parts(key), sizing_mode="stretch_width")
+        self.input_guard.cover(column)
+        return column
 
     def figure_csv(self, key):
         """The CSV of the data figure ``key`` plots (a family key or "compare"),
@@ -422,6 +426,7 @@ class RolloverDashboard(pn.viewable.Viewer):
         self.cross_section_view.active = self.verdict_view.active = event.new == 0
         self.uncertainty_view.active = self._uncertainty_embedded or event.new == UNCERTAINTY_TAB
         self.scheduler.tab_opened(event.new)
+        self.input_guard.cover(self.tabs)
 
     def _on_compare_choice(self, event):
         self.scheduler.mark_stale(self.compare_view)

@@ -31,3 +31,61 @@ def off_the_browser_loop(fn, *args):
     test's thread, where ``asyncio.run`` or a Bokeh client's IOLoop cannot start."""
     with concurrent.futures.ThreadPoolExecutor(max_workers=1) as pool:
         return pool.submit(fn, *args).result()
+
+
+#: A valid vehicle file's name made of markup: Choices.js (Bokeh's MultiChoice, ``allowHTML: true``) would
+#: run it if the Compare choice "File: NAME" reached it as HTML.
+MARKUP_FILE_NAME = '<img src=x onerror="window.__xss=1">.json'
+_COMPARE_READY_JS = ("() => window.Bokeh && Bokeh.documents.length > 0 && [...Bokeh.documents[0].all_models]"
+                     ".some(m => m.css_classes && m.css_classes.includes('rv-w-cg_height'))")
+_COMPARE_OPTIONS_JS = """() => {
+  const m = [...Bokeh.documents[0].all_models].find(m => m.css_classes && m.css_classes.includes('rv-w-compare'));
+  return m == null ? null : {options: m.options.map(o => Array.isArray(o) ? o[1] : o), value: m.value};
+}"""
+
+
+def compare_upload_of_a_markup_name(browser, base):
+    """Upload a vehicle file named :data:`MARKUP_FILE_NAME` to the app at ``base``, open *Compare*, choose it.
+
+    Returns what a person (and an attacker) would see: ``xss_on_showing``/``xss_on_choosing`` (``window.__xss``
+    after the tab shows and after the entry is chosen; None = no script ran), ``item_text`` (the dropdown
+    entry's text), ``images`` (``img`` elements inside the Compare widget), ``table_headers`` (Compare table
+    headers naming the file) and ``errors`` (the page's uncaught errors).
+    """
+    from dashboards.testing import wait_for
+    from rollover import Coach
+    from rollover.vehicle_file import dump_vehicle
+
+    context = browser.new_context(viewport={"width": 1400, "height": 1000})
+    try:
+        page = context.new_page()
+        errors = []
+        page.on("pageerror", lambda e: errors.append(str(e)))
+        page.goto(f"{base}/app")
+        page.wait_for_function(_COMPARE_READY_JS, timeout=60000)
+        page.locator(".rv-w-vehicle_upload input[type=file]").first.set_input_files(
+            files=[{"name": MARKUP_FILE_NAME, "mimeType": "application/json",
+                    "buffer": dump_vehicle(Coach.paper()).encode("utf-8")}])
+        label = f"File: {MARKUP_FILE_NAME}"
+        page.wait_for_timeout(2000)  # the upload's round trip (the Compare widget joins the page with its tab)
+        page.locator(".bk-tab", has_text="Compare").first.click()
+        wait_for(lambda: any("File:" in o for o in (page.evaluate(_COMPARE_OPTIONS_JS) or {}).get("options", [])),
+                 "the uploaded file never became a Compare choice", 30)
+        choices = page.locator(".rv-w-compare .choices").first
+        choices.wait_for(timeout=30000)
+        page.wait_for_timeout(500)
+        seen = dict(xss_on_showing=page.evaluate("() => window.__xss"))
+        choices.click()
+        item = page.locator(".rv-w-compare .choices__list--dropdown .choices__item", has_text="File:").first
+        item.wait_for(timeout=10000)
+        seen["item_text"] = item.inner_text().strip()
+        item.click()
+        wait_for(lambda: label in page.evaluate(_COMPARE_OPTIONS_JS)["value"][-1] or "&lt;img" in
+                 page.evaluate(_COMPARE_OPTIONS_JS)["value"][-1], "choosing the file did not select it", 15)
+        page.wait_for_timeout(1000)
+        seen.update(xss_on_choosing=page.evaluate("() => window.__xss"),
+                    images=page.locator(".rv-w-compare img").count(),
+                    table_headers=page.locator("#compare-table th", has_text=label).count(), errors=errors)
+        return seen
+    finally:
+        context.close()

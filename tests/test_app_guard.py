@@ -7,9 +7,6 @@ Requests are sent with :mod:`http.client` so every header is exactly what the te
 """
 from __future__ import annotations
 
-import base64
-import http.client
-import os
 import re
 import socket
 import subprocess
@@ -21,10 +18,10 @@ from types import SimpleNamespace
 import pytest
 
 from dashboards.app_guard import request_refusal
-from dashboards.testing import free_port, raw_request, stop_server
+from dashboards.testing import (EVIL, free_port, raw_request, run_host_probes, session_token,
+                                stop_server, websocket_upgrade)
 
 ROOT = Path(__file__).resolve().parent.parent
-EVIL = "evil.example"
 
 
 def _request(port, path, headers):
@@ -32,10 +29,7 @@ def _request(port, path, headers):
 
 
 def _upgrade(port, host, origin, token, extra=None):
-    headers = {"Host": host, "Connection": "Upgrade", "Upgrade": "websocket", "Sec-WebSocket-Version": "13",
-               "Sec-WebSocket-Key": base64.b64encode(os.urandom(16)).decode(), "Origin": origin,
-               "Sec-WebSocket-Protocol": f"bokeh, {token}", **(extra or {})}
-    return _request(port, "/app/ws", headers)[0]
+    return websocket_upgrade(port, host, origin, token, extra)[0]
 
 
 def _title(page):
@@ -69,8 +63,7 @@ def panel_server(tmp_path_factory):
     try:
         status, page = _request(port, "/app", {"Host": f"localhost:{port}"})
         assert status == 200 and _title(page) == "Coach tripped rollover", (status, page[:500])
-        token = re.search(r'"token":\s*"([^"]+)"', page).group(1)
-        yield SimpleNamespace(port=port, token=token)
+        yield SimpleNamespace(port=port, token=session_token(page))
     finally:
         stop_server(proc)
 
@@ -99,18 +92,14 @@ def test_a_foreign_host_gets_403(panel_server):
         assert "DNS rebinding" in page
 
 
-@pytest.mark.parametrize("host, origin, extra", [
-    ("EVIL:PORT", "http://EVIL:PORT", {}),                                   # DNS rebinding: Host = Origin
-    ("EVIL:PORT", "http://EVIL:PORT", {"Sec-Fetch-Site": "same-origin"}),
-    ("localhost:PORT", "http://EVIL:PORT", {"Sec-Fetch-Site": "same-origin"}),
-    ("localhost:PORT", "http://EVIL:PORT", {"Sec-Fetch-Site": "none"}),
-    ("EVIL:PORT", "http://localhost:PORT", {}),                               # Origin localhost, Host evil
-    ("localhost:PORT", "http://localhost:1", {}),                             # another local site's page
-])
-def test_a_foreign_websocket_upgrade_gets_403_not_101(panel_server, host, origin, extra):
-    port = panel_server.port
-    host, origin = (s.replace("EVIL", EVIL).replace("PORT", str(port)) for s in (host, origin))
-    assert _upgrade(port, host, origin, panel_server.token, extra) == 403
+def test_every_host_probe_is_refused_or_served_as_intended(panel_server):
+    """The probes of every serving path (dashboards.testing.HOST_PROBES): a foreign Host, a DNS-rebinding
+    upgrade (Host = Origin = evil), a foreign Origin claiming Sec-Fetch-Site same-origin/none, Origin
+    localhost with Host evil: 403, never 101; the local page, [::1] and their websockets: served."""
+    results = run_host_probes(panel_server.port, panel_server.token)
+    assert all(outcome in ("refused", "served as intended") for _, _, outcome in results), \
+        [(p.name, status, outcome) for p, status, outcome in results]
+    assert {outcome for _, _, outcome in results} == {"refused", "served as intended"}
 
 
 def test_the_local_page_and_ipv6_localhost_are_served(panel_server):
@@ -118,8 +107,7 @@ def test_the_local_page_and_ipv6_localhost_are_served(panel_server):
     assert _upgrade(port, f"localhost:{port}", f"http://localhost:{port}", panel_server.token) == 101
     status, page = _request(port, "/app", {"Host": f"[::1]:{port}"})
     assert status == 200 and _title(page) == "Coach tripped rollover"
-    token = re.search(r'"token":\s*"([^"]+)"', page).group(1)
-    assert _upgrade(port, f"[::1]:{port}", f"http://[::1]:{port}", token) == 101
+    assert _upgrade(port, f"[::1]:{port}", f"http://[::1]:{port}", session_token(page)) == 101
 
 
 def _fake_request(headers, arrived=None, client="127.0.0.1"):

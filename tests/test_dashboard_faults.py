@@ -168,3 +168,64 @@ def test_a_control_value_of_the_wrong_kind_gets_a_message(dash, key, events, exp
     w._process_events(events)
     assert expected in message(dash)
     assert w.value == before
+
+
+def _widget_of_class(dash, css_class):
+    import panel as pn
+
+    return next(w for w in dash.tabs.select(pn.widgets.Widget) + dash.__panel__().select(pn.widgets.Widget)
+                if css_class in (w.css_classes or []))
+
+
+@pytest.mark.parametrize("css_class, value, expected", [
+    ("rv-w-u-mass_sigma", 1e308, "Mass m: σ must lie in [0, 20] % of m (got 1e+308 % of m)"),
+    ("rv-w-u-track_sigma", float("nan"), "Track T: σ must be a finite number in mm (got nan)"),
+    ("rv-w-u-n_samples", 1.5, "Monte Carlo samples must be a whole number"),
+    ("rv-w-u-n_v2", 10**9, "V2 samples must lie in [0, 4096]"),
+    ("rv-w-u-component", "no such option", "§2.2 band component must be one of"),
+])
+def test_the_uncertainty_controls_refuse_in_their_unit(dash, css_class, value, expected):
+    """The Uncertainty tab's spreads and counts (no declaration of their own) answer like the sidebar's."""
+    from dashboards.dashboard_common import UNCERTAINTY_TAB
+
+    dash.tabs.active = UNCERTAINTY_TAB
+    w = _widget_of_class(dash, css_class)
+    held = w.value
+    w._process_events({"value": value})
+    assert expected in html.unescape(message(dash))
+    assert w.value == held
+
+
+def test_an_editable_range_boxes_refuse_beyond_the_fixed_ends(dash):
+    import panel as pn
+
+    from dashboards.dashboard_common import UNCERTAINTY_TAB
+
+    dash.tabs.active = UNCERTAINTY_TAB
+    k1_range = _widget_of_class(dash, "rv-w-u-k1_range")
+    box = next(w for w in k1_range._composite.select(pn.widgets.FloatInput))
+    held = k1_range.value
+    box._process_events({"value": 1e308})
+    assert "Inertia coefficient k₁: uniform range must lie in [0.05, 2] (got 1e+308)" in html.unescape(message(dash))
+    assert k1_range.value == held
+
+
+@pytest.mark.parametrize("value, expected", [("", "the file is empty (0 bytes)"),
+                                             ("not base64!", "not base64"), (None, "no file data")])
+def test_a_bad_upload_says_why(dash, value, expected):
+    w = dash.widgets["vehicle_upload"]
+    w._process_events({"value": value})
+    text = html.unescape(message(dash))
+    assert text.startswith("Vehicle upload: ") and expected in text
+
+
+def test_the_motion_player_refuses_a_frame_that_does_not_exist(dash):
+    from dashboards.dashboard_common import TAB_VIEWS
+
+    motion_tab = next(i for i, keys in TAB_VIEWS.items() if "motion" in keys)
+    dash.tabs.active = motion_tab
+    w = dash.widgets["player"]
+    held = w.value
+    w._process_events({"value": 10**6})
+    assert f"Motion frame must lie in [0, {w.end}] (got 1e+06)" in message(dash)
+    assert w.value == held

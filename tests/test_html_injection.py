@@ -7,54 +7,21 @@ Each view is rendered twice, once with plain strings and once with the payloads;
 """
 from __future__ import annotations
 
-from collections import Counter
-from html.parser import HTMLParser
-
 import pandas as pd
 from dashboards import compare_view as CV
-from dashboards.fleet_report import fleet_report_html
-from dashboards.report import report_html
+from dashboards.testing import INJECTION_PAYLOADS, fleet_report_with, live_elements, report_with
 from dashboards.tables import compare_table_html, html_text, notes_html, vehicle_notes_html
-from rollover import Coach, Scenario
+from rollover import Coach
 from rollover.screen import screen
 from rollover.vehicle_file import dump_vehicle
 
-PAYLOADS = ['<script>window.__xss=1</script>', '<img src=x onerror="window.__xss=1">',
-            '"><svg onload=window.__xss=1>', "'><svg/onload=window.__xss=1>", 'javascript:window.__xss=1',
-            "</script><script>window.__xss=1</script>", "=HYPERLINK(\"http://evil.example/?\"&A1,\"click\")"]
-PLAIN = [f"plain text {i}" for i in range(len(PAYLOADS))]
-
-
-class _Markup(HTMLParser):
-    def __init__(self):
-        super().__init__(convert_charrefs=True)
-        self.elements = Counter()
-        self.handlers, self.urls = [], []
-
-    def handle_starttag(self, tag, attrs):
-        self.elements[(tag, tuple(sorted(name for name, _ in attrs)))] += 1
-        for name, value in attrs:
-            if name.startswith("on"):
-                self.handlers.append((tag, name, value))
-            if name in ("href", "src", "action", "formaction", "srcdoc") and (value or "").strip().lower().startswith(
-                    "javascript:"):
-                self.urls.append((tag, name, value))
-
-    handle_startendtag = handle_starttag
-
-
-def _markup(text):
-    parser = _Markup()
-    parser.feed(text)
-    parser.close()
-    return parser
+PAYLOADS = list(INJECTION_PAYLOADS)
 
 
 def assert_no_live_element(render):
     """``render(strings)`` with the payloads has the markup of ``render`` with plain strings, and nothing live."""
-    plain, payload = _markup(render(PLAIN)), _markup(render(PAYLOADS))
-    assert payload.elements == plain.elements, payload.elements - plain.elements
-    assert not payload.handlers and not payload.urls, (payload.handlers, payload.urls)
+    live = live_elements(render)
+    assert not live, live
 
 
 def _coach(name, source="", note=""):
@@ -67,19 +34,11 @@ def test_html_text_escapes_for_content_and_quoted_attributes():
 
 
 def test_the_report_shows_names_notes_and_sources_as_text():
-    def render(s):
-        coach = _coach(s[0], source=s[1], note=s[2])
-        return report_html(Scenario(coach=coach, n_durations=20), title=s[3], preset=s[4], vehicle_notes=[s[5], s[6]],
-                           compare=[coach, _coach(s[1])])
-    assert_no_live_element(render)
+    assert_no_live_element(report_with)
 
 
 def test_the_fleet_report_shows_csv_cells_as_text():
-    def render(s):
-        rows = [dict(name=text, mass=12000.0, track=2.0, cg_height=1.1, body_height=3.2, k1=0.4) for text in s]
-        rows.append(dict(name=s[0], mass=s[1], track=2.0, cg_height=1.1, body_height=3.2, k1=0.4))  # a bad row
-        return fleet_report_html(screen(pd.DataFrame(rows)), title=s[2])
-    assert_no_live_element(render)
+    assert_no_live_element(fleet_report_with)
 
 
 def test_the_tables_show_labels_notes_and_sources_as_text():

@@ -5,10 +5,7 @@ Requests are sent with :mod:`http.client` so every header is exactly what the te
 """
 from __future__ import annotations
 
-import base64
-import http.client
 import os
-import re
 import shlex
 import socket
 import subprocess
@@ -20,7 +17,8 @@ from pathlib import Path
 import pytest
 
 from dashboards.serving import PID_HEADER, PID_HEADER_ENV, HostCheck, check_num_procs
-from dashboards.testing import free_port, raw_request, stop_server, wait_until_serving
+from dashboards.testing import (free_port, raw_request, raw_response, run_host_probes, session_token, stop_server,
+                                upgrade_headers, wait_until_serving, websocket_upgrade)
 
 ROOT = Path(__file__).resolve().parent.parent
 RUN_APP = ROOT / "scripts" / "run-app.sh"
@@ -32,14 +30,7 @@ def _request(port, path, headers, method="GET"):
 
 
 def _upgrade(port, host, origin=None, token=None, extra=None):
-    headers = {"Host": host, "Connection": "Upgrade", "Upgrade": "websocket", "Sec-WebSocket-Version": "13",
-               "Sec-WebSocket-Key": base64.b64encode(os.urandom(16)).decode()}
-    if origin is not None:
-        headers["Origin"] = origin
-    if token is not None:
-        headers["Sec-WebSocket-Protocol"] = f"bokeh, {token}"
-    headers.update(extra or {})
-    return _request(port, "/app/ws", headers)
+    return websocket_upgrade(port, host, origin, token, extra, timeout=20)
 
 
 def _start(args, log):
@@ -76,7 +67,14 @@ def token(server):
     """A valid Bokeh session token (from one page load), so refusals cannot come from a bad token."""
     status, page = _request(server, "/app", {"Host": f"localhost:{server}"})
     assert status == 200
-    return re.search(r'"token":\s*"([^"]+)"', page).group(1)
+    return session_token(page)
+
+
+def test_every_host_probe_is_refused_or_served_as_intended(server, token):
+    """The probes every serving path gets (dashboards.testing.HOST_PROBES, also the security catalogue's)."""
+    results = run_host_probes(server, token, timeout=20)
+    assert all(outcome in ("refused", "served as intended") for _, _, outcome in results), \
+        [(p.name, status, outcome) for p, status, outcome in results]
 
 
 def test_run_script_binds_loopback_by_default():
@@ -100,8 +98,7 @@ def test_ipv6_localhost_is_served(server):
     """A page opened as http://[::1]:PORT/app (allowed by the check) gets the dashboard, not a 500."""
     status, page = _request(server, "/app", {"Host": f"[::1]:{server}"})
     assert status == 200 and "<title>Coach tripped rollover</title>" in page, page[:2000]
-    token = re.search(r'"token":\s*"([^"]+)"', page).group(1)
-    assert _upgrade(server, f"[::1]:{server}", origin=f"http://[::1]:{server}", token=token)[0] == 101
+    assert _upgrade(server, f"[::1]:{server}", origin=f"http://[::1]:{server}", token=session_token(page))[0] == 101
 
 
 @pytest.mark.parametrize("host", [f"{EVIL}:PORT", EVIL, "localhost.evil.example.com:PORT",
@@ -175,16 +172,8 @@ def _pid(headers):
 
 def _get(port, host, path="/app", extra=None):
     """(status, worker PID from the test-only header, body) of one GET."""
-    conn = http.client.HTTPConnection("127.0.0.1", port, timeout=60)
-    try:
-        conn.putrequest("GET", path, skip_host=True, skip_accept_encoding=True)
-        for key, value in {"Host": host, **(extra or {})}.items():
-            conn.putheader(key, value)
-        conn.endheaders()
-        resp = conn.getresponse()
-        return resp.status, _pid(resp.headers), resp.read().decode("utf-8", "replace")
-    finally:
-        conn.close()
+    status, headers, body = raw_response(port, path, {"Host": host, **(extra or {})})
+    return status, _pid(headers), body
 
 
 def _concurrently(calls):
@@ -223,8 +212,7 @@ def test_sessions_are_spread_over_the_workers(workers):
     assert len(pids) == 2 and proc.pid not in pids and None not in pids, pids
     workers["pids"] = pids
     for _, _, page in results[:4]:
-        token = re.search(r'"token":\s*"([^"]+)"', page).group(1)
-        assert _upgrade(port, host, origin=f"http://{host}", token=token)[0] == 101
+        assert _upgrade(port, host, origin=f"http://{host}", token=session_token(page))[0] == 101
 
 
 def test_every_worker_refuses_a_foreign_host(workers):
@@ -234,9 +222,7 @@ def test_every_worker_refuses_a_foreign_host(workers):
     for _ in range(8):
         # two page builds keep the workers busy in turn, so the foreign requests meet both of them
         out = _concurrently([lambda: _get(port, host)] * 2 + [lambda: _get(port, evil)] * 4
-                            + [lambda: _get(port, host, "/app/ws", {"Origin": f"http://{evil}", "Connection": "Upgrade",
-                                                                   "Upgrade": "websocket", "Sec-WebSocket-Version": "13",
-                                                                   "Sec-WebSocket-Key": base64.b64encode(os.urandom(16)).decode()})] * 2)
+                            + [lambda: _get(port, host, "/app/ws", upgrade_headers(host, origin=f"http://{evil}"))] * 2)
         for status, pid, body in out[2:]:
             statuses.append((status, "not an allowed name" in body or "is not this server" in body))
             refused_by.add(pid)
@@ -299,7 +285,7 @@ def test_behind_a_reverse_proxy_on_https(tmp_path):
         fwd = {"X-Forwarded-For": "192.0.2.7", "X-Forwarded-Proto": "https", "X-Real-Ip": "192.0.2.7"}
         status, page = _request(port, "/app", {"Host": "class.example.org", **fwd})
         assert status == 200
-        token = re.search(r'"token":\s*"([^"]+)"', page).group(1)
+        token = session_token(page)
         assert _upgrade(port, "class.example.org", origin="https://class.example.org", token=token, extra=fwd)[0] == 101
         status, body = _upgrade(port, "class.example.org", origin="https://class.example.org:8443", token=token,
                                 extra=fwd)

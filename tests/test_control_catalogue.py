@@ -1,0 +1,26 @@
+"""The census of every control's answer to bad client values (benchmarks/control_catalogue.py) cannot rot:
+every widget the dashboard's layout holds, found by walking it, answers every bad value with a message naming
+the control and its unit and snaps back; none is silent, none accepts it, none logs a traceback."""
+import importlib.util
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _catalogue():
+    spec = importlib.util.spec_from_file_location("control_catalogue", ROOT / "benchmarks" / "control_catalogue.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_every_control_refuses_every_bad_value_clearly():
+    rows, cases = _catalogue().census()
+    bad = [c for c in cases if c["outcome"] != "clear"]
+    assert not bad, "\n".join(f"{c['outcome']}: {c['control']} ({c['widget']}.{c['property']}) = {c['value']}: "
+                              f"{c['message'][:120]}" for c in bad[:25])
+    kinds = {r["widget"] for r in rows if r["tried"]}
+    # the walk reached the sidebar, the tabs, Compare, Uncertainty, the motion player and the upload
+    assert {"FloatSlider", "FloatInput", "RadioButtonGroup", "Checkbox", "Select", "MultiChoice", "IntInput",
+            "RangeSlider", "Player", "FileInput", "Tabs"} <= kinds, kinds
+    assert len(cases) > 500
