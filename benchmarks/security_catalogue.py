@@ -48,9 +48,12 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))  # run as a script from a checkout
 
 from dashboards.testing import (EVIL, FORMULA_PAYLOADS, HOST_PROBES, INJECTION_PAYLOADS, HostProbe,  # noqa: E402
-                                MarkupCensus, autoload_probe, fleet_report_with, fleet_rows, formula_cells,
-                                free_port, live_elements, payload_coach, probe_outcome, raw_request, report_with,
-                                run_host_probes, session_token, stop_server)
+                                MarkupCensus, autoload_probe, fleet_rows, formula_cells, free_port, live_elements,
+                                payload_coach, probe_outcome, raw_request, run_host_probes, session_token,
+                                stop_server)
+
+sys.path.insert(0, str(ROOT / "tests"))  # the report and fleet report rendered with the payloads (one copy)
+from payload_views import fleet_report_with, report_with  # noqa: E402
 
 COLUMNS = ("probes", "refused", "served as intended", "served foreign", "HTTP 500", "tracebacks in log",
            "live elements", "script executed", "formula cells")
@@ -200,7 +203,6 @@ def served_row(path, argv, tmp, env=None, probes=HOST_PROBES, first_foreign=Fals
 
 
 def _compare_upload_executes(browser, base):
-    sys.path.insert(0, str(ROOT / "tests"))
     from browser_pages import compare_upload_of_a_markup_name
 
     seen = compare_upload_of_a_markup_name(browser, base)

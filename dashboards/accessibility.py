@@ -4,18 +4,22 @@
   the WAI-ARIA Tabs pattern on the tab bar (roles, ``aria-selected``, one Tab stop, the arrow keys,
   Home/End, Enter/Space) and accessible names on slider handles, icon-only buttons and file inputs,
   which BokehJS and Panel do not set. No network: the script is in the page.
+  In a notebook cell, where no ``document_ready`` callback runs, :func:`notebook_script` runs it.
 - :data:`PAGE_TEMPLATE`: Panel's page with a ``<meta name="viewport">`` tag and the app inside a
   ``<main>`` landmark.
 - :data:`LAYOUT_CSS`: the sidebar beside the views, stacked above them below 900 px.
 """
 from __future__ import annotations
 
+import param
 from bokeh.models import CustomJS
+from panel.custom import JSComponent
 
 from rollover.parameters import PARAMETERS
 from rollover.resources import read_asset_text
 
 __all__ = ["A11Y_JS", "PAGE_TEMPLATE", "LAYOUT_CSS", "WRAP_CSS", "NARROW_CSS", "ALERT_CSS", "TABS_CSS", "FILE_INPUT_CSS", "a11y_callback", "install_page",
+           "notebook_script", "AccessibilityScript",
            "slider_keys"]
 
 A11Y_JS = read_asset_text("a11y.js")
@@ -60,6 +64,27 @@ def a11y_callback():
     """The ``CustomJS`` that runs :data:`A11Y_JS` (for ``document.js_on_event("document_ready", ...)``)."""
     steps, boxes = slider_keys()
     return CustomJS(args=dict(keyboard_steps=steps, box_names=boxes), code=A11Y_JS)
+
+
+class AccessibilityScript(JSComponent):
+    """A zero-size component whose ``render`` runs :data:`A11Y_JS` (see :func:`notebook_script`)."""
+
+    keyboard_steps = param.Dict(default={}, doc="Slider CSS class -> one arrow key's step (display unit).")
+    box_names = param.Dict(default={}, doc="Typed-value box CSS class -> its accessible name.")
+    _esm = ("export function render({ model }) {\n"
+            "  const keyboard_steps = model.keyboard_steps, box_names = model.box_names\n"
+            "  // after the cell's other views are built (this one may come first)\n"
+            "  setTimeout(() => {\n" + A11Y_JS + "\n  }, 0)\n}\n")
+
+
+def notebook_script():
+    """The accessibility script for a dashboard displayed outside a server session (a notebook cell), where
+    the ``document_ready`` callback of :func:`install_page` never runs: an :class:`AccessibilityScript`,
+    whose ``render`` runs wherever its view is built (JupyterLab, VS Code). The script is module text in
+    the model: no network."""
+    steps, boxes = slider_keys()
+    return AccessibilityScript(keyboard_steps=steps, box_names=boxes, width=0, height=0, margin=0,
+                               css_classes=["rv-a11y-script"], sizing_mode="fixed")
 
 
 def install_page(doc):

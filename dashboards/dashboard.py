@@ -54,7 +54,7 @@ from . import controls as C
 from . import downloads as DL
 from . import families as FAM
 from . import page_layout as L
-from .accessibility import ALERT_CSS, NARROW_CSS, TABS_CSS, install_page
+from .accessibility import ALERT_CSS, NARROW_CSS, TABS_CSS, install_page, notebook_script
 from .background import background_download
 from .compare_tab import CompareView
 from .dashboard_common import (CONTROL_NOTES, CSS, DEFERRED_VIEWS, TAB_NAMES, TAB_VIEWS,  # noqa: F401
@@ -117,6 +117,7 @@ class RolloverDashboard(pn.viewable.Viewer):
         self._build_views()
         self._build_controls()
         self._layout = self._build_layout()
+        self._notebook_page = None
         self.scenario.param.watch(self._on_model_change, list(SCENARIO_PARAMETERS))
         self.scenario.param.watch(self._on_coach_replaced, "coach")
         self.coach.param.watch(self._on_model_change, list(_PRESET_PARAMS))
@@ -285,7 +286,11 @@ class RolloverDashboard(pn.viewable.Viewer):
         return self.compare_view.rows
 
     def __panel__(self):
-        return self._layout
+        if in_server():
+            return self._layout
+        if self._notebook_page is None:  # a notebook cell: the served page's accessibility script too
+            self._notebook_page = pn.Column(self._layout, notebook_script(), sizing_mode="stretch_width", margin=0)
+        return self._notebook_page
 
     def refresh(self, all_tabs=False):
         """Recompute and push the views of the shown tab (of every tab with ``all_tabs=True``).

@@ -22,8 +22,8 @@ from html.parser import HTMLParser
 __all__ = ["free_port", "panel_serve_command", "wait_until_serving", "stop_server", "wait_for", "raw_request",
            "raw_response", "upgrade_headers", "websocket_upgrade", "session_token", "EVIL", "HostProbe", "HOST_PROBES",
            "probe_outcome", "run_host_probes", "autoload_probe", "INJECTION_PAYLOADS", "FORMULA_STARTS",
-           "FORMULA_PAYLOADS", "MarkupCensus", "live_elements", "formula_cells", "payload_coach", "report_with",
-           "fleet_rows", "fleet_report_with"]
+           "FORMULA_PAYLOADS", "MarkupCensus", "live_elements", "formula_cells", "payload_coach",
+           "fleet_rows"]
 
 
 def free_port():
@@ -272,29 +272,8 @@ def payload_coach(strings):
     return Coach.paper(name=strings[0], source=strings[1], assumptions={"body_height": strings[2]} if strings[2] else {})
 
 
-def report_with(strings):
-    """The static report's HTML with ``strings`` (7) as vehicle name, source, note, title, preset, notes and
-    a compared vehicle's name."""
-    from dashboards.report import report_html
-    from rollover import Scenario
-
-    coach = payload_coach(strings)
-    return report_html(Scenario(coach=coach, n_durations=20), title=strings[3], preset=strings[4],
-                       vehicle_notes=[strings[5], strings[6]], compare=[coach, payload_coach(strings[1:] + strings[:1])])
-
-
 def fleet_rows(strings):
     """Screen input rows named ``strings``, plus a bad row whose mass is ``strings[1]`` (its status echoes it)."""
     rows = [dict(name=text, mass=12000.0, track=2.0, cg_height=1.1, body_height=3.2, k1=0.4) for text in strings]
     rows.append(dict(name=strings[0], mass=strings[1], track=2.0, cg_height=1.1, body_height=3.2, k1=0.4))
     return rows
-
-
-def fleet_report_with(strings):
-    """The fleet report's HTML of :func:`fleet_rows` ``(strings)``, titled ``strings[2]``."""
-    import pandas as pd
-
-    from dashboards.fleet_report import fleet_report_html
-    from rollover.screen import screen
-
-    return fleet_report_html(screen(pd.DataFrame(fleet_rows(strings))), title=strings[2])

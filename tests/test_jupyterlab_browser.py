@@ -225,3 +225,45 @@ def test_no_request_leaves_localhost(notebook):
     # inline mode swaps the CDN stylesheets (css/loading.css, bundled/theme/*.css) for inline ones
     external = notebook.external_requests()
     assert not external, f"requests left localhost: {sorted(set(external))}"
+
+
+# The dashboard cell's tab headers: (role, aria-selected, text) of each, through the shadow roots.
+DASHBOARD_TABS_JS = """() => {
+  const found = [];
+  const walk = (root) => {
+    for (const el of root.querySelectorAll('*')) {
+      if (el.classList && el.classList.contains('bk-tab')) { found.push(el); }
+      if (el.shadowRoot) { walk(el.shadowRoot); }
+    }
+  };
+  for (const out of document.querySelectorAll('.jp-OutputArea-output')) { walk(out); }
+  return found.map(el => [el.getAttribute('role'), el.getAttribute('aria-selected'), el.textContent.trim()]);
+}"""
+FOCUSED_TAB_JS = """() => { let el = document.activeElement;
+  while (el && el.shadowRoot && el.shadowRoot.activeElement) { el = el.shadowRoot.activeElement; }
+  return el ? [el.getAttribute('role'), el.textContent.trim(), el.getAttribute('aria-selected')] : null; }"""
+
+
+def test_the_dashboard_cell_has_the_served_pages_keyboard_tabs_and_names(notebook):
+    """The full dashboard cell gets the served page's accessibility script (dashboards.accessibility
+    .notebook_script): tab headers with role=tab that the arrow keys and Enter switch, named slider handles."""
+    from dashboards.dashboard_common import TAB_NAMES
+
+    page = notebook.page
+    tabs = _wait(lambda: [t for t in page.evaluate(DASHBOARD_TABS_JS) if t[2] in TAB_NAMES] or None,
+                 "no dashboard tab bar in the outputs", timeout=30)
+    _wait(lambda: all(t[0] == "tab" for t in page.evaluate(DASHBOARD_TABS_JS) if t[2] in TAB_NAMES),
+          f"the dashboard's tab headers have no role=tab: {tabs}", timeout=20)
+    first = page.locator(".jp-OutputArea-output .bk-tab", has_text=TAB_NAMES[0]).last
+    first.scroll_into_view_if_needed()
+    first.focus()
+    assert page.evaluate(FOCUSED_TAB_JS)[:2] == ["tab", TAB_NAMES[0]]
+    page.keyboard.press("ArrowRight")
+    _wait(lambda: (page.evaluate(FOCUSED_TAB_JS) or [None, None])[1] == TAB_NAMES[1],
+          "ArrowRight did not move the focus to the next tab", timeout=10)
+    page.keyboard.press("Enter")
+    _wait(lambda: (page.evaluate(FOCUSED_TAB_JS) or [None] * 3)[2] == "true", "Enter did not open the tab", timeout=15)
+    handles = page.locator(".jp-OutputArea-output .noUi-handle")
+    names = [handles.nth(i).get_attribute("aria-label") for i in range(handles.count())]
+    assert names and all(names), names
+    assert not notebook.errors, notebook.errors

@@ -118,3 +118,15 @@ def test_setup_notebook_is_a_no_op_outside_ipython():
     original = notebook.diff
     setup_notebook()
     assert notebook.diff is original
+
+
+def test_the_dashboard_cell_carries_the_served_pages_accessibility_script():
+    """Outside a server session (a notebook cell) no document_ready callback runs: the dashboard's panel holds
+    the component that runs the same script (assets/a11y.js) with the same slider steps and box names."""
+    from dashboards.accessibility import A11Y_JS, AccessibilityScript, slider_keys
+    from dashboards.dashboard import RolloverDashboard
+
+    scripts = RolloverDashboard().__panel__().select(AccessibilityScript)
+    assert len(scripts) == 1
+    assert A11Y_JS in scripts[0]._esm
+    assert (scripts[0].keyboard_steps, scripts[0].box_names) == slider_keys()
