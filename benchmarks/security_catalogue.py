@@ -303,7 +303,8 @@ def all_rows(browser_on=True, run_app=True):
             rows.append(served_row("rollover serve", serve, tmp))
             rows.append(served_row("rollover serve --num-procs 2", serve + ["--num-procs", "2"], tmp))
             rows.append(served_row(f"classroom: rollover serve --allow-host {CLASSROOM_NAME}",
-                                   serve + ["--allow-host", CLASSROOM_NAME], tmp, probes=HOST_PROBES + CLASSROOM_PROBES))
+                                   serve + ["--allow-host", CLASSROOM_NAME], tmp,
+                                   probes=HOST_PROBES + CLASSROOM_PROBES))
             if run_app:
                 rows.append(served_row("bash scripts/run-app.sh (= rollover serve)", ["bash", "scripts/run-app.sh"],
                                        tmp, env={"ROLLOVER_PORT": "PORT"}))

@@ -198,7 +198,8 @@ def range_check(label, lo, hi):
         if msg:
             return msg
         if value[0] > value[1]:
-            return f"{name}: the low end must not exceed the high end (got {_num(value[0])} > {_num(value[1])}{unit_text})"
+            return (f"{name}: the low end must not exceed the high end "
+                    f"(got {_num(value[0])} > {_num(value[1])}{unit_text})")
         return None
     return check
 

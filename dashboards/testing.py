@@ -269,7 +269,8 @@ def payload_coach(strings):
     """The paper's coach with ``strings[0]`` as its name, ``strings[1]`` its source, ``strings[2]`` a note."""
     from rollover import Coach
 
-    return Coach.paper(name=strings[0], source=strings[1], assumptions={"body_height": strings[2]} if strings[2] else {})
+    return Coach.paper(name=strings[0], source=strings[1],
+                       assumptions={"body_height": strings[2]} if strings[2] else {})
 
 
 def fleet_rows(strings):

@@ -13,7 +13,8 @@ def report_with(strings):
 
     coach = payload_coach(strings)
     return report_html(Scenario(coach=coach, n_durations=20), title=strings[3], preset=strings[4],
-                       vehicle_notes=[strings[5], strings[6]], compare=[coach, payload_coach(strings[1:] + strings[:1])])
+                       vehicle_notes=[strings[5], strings[6]],
+                       compare=[coach, payload_coach(strings[1:] + strings[:1])])
 
 
 def fleet_report_with(strings):

@@ -7,12 +7,10 @@ Each view is rendered twice, once with plain strings and once with the payloads;
 """
 from __future__ import annotations
 
-import pandas as pd
 from dashboards import compare_view as CV
 from dashboards.testing import INJECTION_PAYLOADS, live_elements
 from dashboards.tables import compare_table_html, html_text, notes_html, vehicle_notes_html
 from rollover import Coach
-from rollover.screen import screen
 from rollover.vehicle_file import dump_vehicle
 
 from payload_views import fleet_report_with, report_with
