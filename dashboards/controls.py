@@ -166,7 +166,8 @@ def choices_check(label, options, max_items):
 
 def bounded_number_check(label, lo=None, hi=None, whole=False):
     """A check of a client's number for a control labelled ``label`` ("Name [unit]") within ``[lo, hi]``
-    (either may be None), a whole number if ``whole``: the message names the control and its unit."""
+    (either may be None, or a callable giving the current end: a player's last frame changes with its
+    data), a whole number if ``whole``: the message names the control and its unit."""
     name, unit = label_name_unit(label)
     unit_text = "" if unit in ("", "-") else f" {unit}"
     kind = "a whole number" if whole else "a number"
@@ -178,8 +179,9 @@ def bounded_number_check(label, lo=None, hi=None, whole=False):
             return f"{name} must be a finite number{unit_text and ' in' + unit_text} (got {value!r})"
         if whole and value != int(value):
             return f"{name} must be a whole number{unit_text and ' in' + unit_text} (got {_num(value)})"
-        if (lo is not None and value < lo) or (hi is not None and value > hi):
-            lo_t, hi_t = ("-inf" if lo is None else _num(lo)), ("inf" if hi is None else _num(hi))
+        low, high = (end() if callable(end) else end for end in (lo, hi))
+        if (low is not None and value < low) or (high is not None and value > high):
+            lo_t, hi_t = ("-inf" if low is None else _num(low)), ("inf" if high is None else _num(high))
             return f"{name} must lie in [{lo_t}, {hi_t}]{unit_text} (got {_num(value)}{unit_text})"
         return None
     return check
@@ -246,11 +248,12 @@ def widget_checks(widget, label=None, bounds=None):
         return {"value": option_check(label_name_unit(label)[0], lambda: widget.labels)}
     if isinstance(widget, (pn.widgets.EditableRangeSlider, pn.widgets.RangeSlider)):
         lo, hi = bounds or (getattr(widget, "fixed_start", None), getattr(widget, "fixed_end", None))
-        check = range_check(label, widget.start if lo is None else lo, widget.end if hi is None else hi)
+        check = range_check(label, (lambda: widget.start) if lo is None else lo,
+                            (lambda: widget.end) if hi is None else hi)
         return {"value": check, "value_throttled": check}
     if isinstance(widget, (pn.widgets.Player, pn.widgets.IntSlider, pn.widgets.IntInput, pn.widgets.FloatSlider,
                            pn.widgets.FloatInput)):
-        lo, hi = bounds or (widget.start, widget.end)
+        lo, hi = bounds or (lambda: widget.start, lambda: widget.end)
         whole = isinstance(widget, (pn.widgets.Player, pn.widgets.IntSlider, pn.widgets.IntInput))
         check = bounded_number_check(label, lo, hi, whole=whole)
         return {"value": check, "value_throttled": check}

@@ -229,3 +229,20 @@ def test_the_motion_player_refuses_a_frame_that_does_not_exist(dash):
     w._process_events({"value": 10**6})
     assert f"Motion frame must lie in [0, {w.end}] (got 1e+06)" in message(dash)
     assert w.value == held
+
+
+def test_a_controls_range_is_read_when_the_value_arrives(dash):
+    """A check made from a widget's own ends follows them (a player's last frame moves with its data)."""
+    import panel as pn
+
+    from dashboards.controls import InputGuard
+
+    shown = []
+    guard = InputGuard(shown.append)
+    player = pn.widgets.Player(name="Motion frame", start=0, end=10, value=0)
+    assert guard.cover(pn.Column(player)) == 1
+    player._process_events({"value": 20})
+    assert shown[-1] == "Motion frame must lie in [0, 10] (got 20)" and player.value == 0
+    player.end = 30
+    player._process_events({"value": 20})
+    assert shown[-1] == "" and player.value == 20
