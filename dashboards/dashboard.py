@@ -286,7 +286,7 @@ class RolloverDashboard(pn.viewable.Viewer):
         return self.compare_view.rows
 
     def __panel__(self):
-        if in_server():
+        if self.scheduler.lazy:  # a server session: install_page runs the script on document_ready
             return self._layout
         if self._notebook_page is None:  # a notebook cell: the served page's accessibility script too
             self._notebook_page = pn.Column(self._layout, notebook_script(), sizing_mode="stretch_width", margin=0)
