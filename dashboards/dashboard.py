@@ -54,7 +54,7 @@ from . import controls as C
 from . import downloads as DL
 from . import families as FAM
 from . import page_layout as L
-from .accessibility import ALERT_CSS, NARROW_CSS, TABS_CSS, install_page
+from .accessibility import ALERT_CSS, NARROW_CSS, TABS_CSS, install_page, notebook_script
 from .background import background_download
 from .compare_tab import CompareView
 from .dashboard_common import (CONTROL_NOTES, CSS, DEFERRED_VIEWS, TAB_NAMES, TAB_VIEWS,  # noqa: F401
@@ -117,6 +117,7 @@ class RolloverDashboard(pn.viewable.Viewer):
         self._build_views()
         self._build_controls()
         self._layout = self._build_layout()
+        self._notebook_page = None
         self.scenario.param.watch(self._on_model_change, list(SCENARIO_PARAMETERS))
         self.scenario.param.watch(self._on_coach_replaced, "coach")
         self.coach.param.watch(self._on_model_change, list(_PRESET_PARAMS))
@@ -124,6 +125,7 @@ class RolloverDashboard(pn.viewable.Viewer):
         self.param.watch(self._on_preset, "preset")
         self.refresh(all_tabs=not sch.lazy)
         sch.initial = False
+        self.input_guard.cover(self._layout)  # every control without its own checks (lazy tabs: on opening)
 
     # ---- construction ---------------------------------------------------------------------------
     def _build_views(self):
@@ -284,7 +286,11 @@ class RolloverDashboard(pn.viewable.Viewer):
         return self.compare_view.rows
 
     def __panel__(self):
-        return self._layout
+        if self.scheduler.lazy:  # a server session: install_page runs the script on document_ready
+            return self._layout
+        if self._notebook_page is None:  # a notebook cell: the served page's accessibility script too
+            self._notebook_page = pn.Column(self._layout, notebook_script(), sizing_mode="stretch_width", margin=0)
+        return self._notebook_page
 
     def refresh(self, all_tabs=False):
         """Recompute and push the views of the shown tab (of every tab with ``all_tabs=True``).
@@ -322,9 +328,12 @@ class RolloverDashboard(pn.viewable.Viewer):
             self._uncertainty_embedded = self.uncertainty_view.active = True
             if self.scheduler.is_stale(self.uncertainty_view):
                 self.scheduler.update(self.uncertainty_view)
+            self.input_guard.cover(self.uncertainty_view.__panel__())
             return self.uncertainty_view
         FAM.family(key)  # a ValueError naming the keys for an unknown one
-        return pn.Column(*self._family_parts(key), sizing_mode="stretch_width")
+        column = pn.Column(*self._family_parts(key), sizing_mode="stretch_width")
+        self.input_guard.cover(column)
+        return column
 
     def figure_csv(self, key):
         """The CSV of the data figure ``key`` plots (a family key or "compare"),
@@ -422,6 +431,7 @@ class RolloverDashboard(pn.viewable.Viewer):
         self.cross_section_view.active = self.verdict_view.active = event.new == 0
         self.uncertainty_view.active = self._uncertainty_embedded or event.new == UNCERTAINTY_TAB
         self.scheduler.tab_opened(event.new)
+        self.input_guard.cover(self.tabs)
 
     def _on_compare_choice(self, event):
         self.scheduler.mark_stale(self.compare_view)
