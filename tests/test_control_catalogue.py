@@ -1,17 +1,11 @@
 """The census of every control's answer to bad client values (benchmarks/control_catalogue.py) cannot rot:
 every widget the dashboard's layout holds, found by walking it, answers every bad value with a message naming
 the control and its unit and snaps back; none is silent, none accepts it, none logs a traceback."""
-import importlib.util
-from pathlib import Path
-
-ROOT = Path(__file__).resolve().parents[1]
+from project_scripts import load_script
 
 
 def _catalogue():
-    spec = importlib.util.spec_from_file_location("control_catalogue", ROOT / "benchmarks" / "control_catalogue.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_script("benchmarks/control_catalogue.py")
 
 
 def test_every_control_refuses_every_bad_value_clearly():

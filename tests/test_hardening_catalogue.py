@@ -5,8 +5,6 @@ Each public model function, Scenario method and Coach/Scenario parameter fed Non
 or a documented NaN; never an unnamed error, another exception or a silent accept.
 """
 import decimal
-import importlib.util
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -14,14 +12,11 @@ import pytest
 from rollover import Coach, Scenario, from_kmh, to_kmh
 from rollover.tilt_table import sprung_mass_properties, tilt_table_threshold
 
-ROOT = Path(__file__).resolve().parents[1]
+from project_scripts import load_script
 
 
 def _catalogue():
-    spec = importlib.util.spec_from_file_location("hardening_catalogue", ROOT / "benchmarks" / "hardening_catalogue.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_script("benchmarks/hardening_catalogue.py")
 
 
 def test_the_catalogue_finds_no_unnamed_error_no_other_exception_and_no_silent_accept():
@@ -85,9 +80,7 @@ def test_the_minimum_duration_takes_single_numbers():
 
 
 def test_every_bad_vehicle_file_is_refused_naming_its_field_or_where_it_breaks_a_limit():
-    spec = importlib.util.spec_from_file_location("vehicle_file_catalogue", ROOT / "benchmarks" / "vehicle_file_catalogue.py")
-    catalogue = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(catalogue)
+    catalogue = load_script("benchmarks/vehicle_file_catalogue.py")
     found = list(catalogue.cases())
     bad = [c for c in found if c[2] != "clear"]
     assert not bad, "\n".join(f"{c[2]} {c[0]}={str(c[1])[:30]!r}: {c[3][:120]}" for c in bad[:20])

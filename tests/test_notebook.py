@@ -6,11 +6,12 @@ inline=True)`` and Panel's exec mimetype for the embedded views — not only pla
 """
 from __future__ import annotations
 
-import importlib.util
 import json
 from pathlib import Path
 
 import pytest
+
+from project_scripts import load_script
 
 ROOT = Path(__file__).resolve().parent.parent
 NOTEBOOKS = ROOT / "notebooks"
@@ -20,10 +21,7 @@ EXEC_MIME = "application/vnd.holoviews_exec.v0+json"
 
 
 def _builder():
-    spec = importlib.util.spec_from_file_location("build_notebook", NOTEBOOKS / "build_notebook.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_script("notebooks/build_notebook.py")
 
 
 def test_notebook_is_generated_by_the_builder():

@@ -6,19 +6,12 @@ The served paths (servers, Chromium) are the script's other rows; their probes a
 (``dashboards.testing.HOST_PROBES``), which ``tests/test_serving.py`` and ``tests/test_app_guard.py`` send
 to ``rollover serve`` and ``panel serve app.py``.
 """
-import importlib.util
-from pathlib import Path
-
 from dashboards.testing import HOST_PROBES, HostProbe, probe_outcome
-
-ROOT = Path(__file__).resolve().parents[1]
+from project_scripts import load_script
 
 
 def _catalogue():
-    spec = importlib.util.spec_from_file_location("security_catalogue", ROOT / "benchmarks" / "security_catalogue.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_script("benchmarks/security_catalogue.py")
 
 
 def test_the_in_process_tally_serves_nothing_foreign_and_runs_no_script():
