@@ -13,6 +13,21 @@ SET_JS = """([cls, value]) => { [...Bokeh.documents[0].all_models].find(
   m => m.css_classes && m.css_classes.includes(cls) && 'value' in m).value = value; }"""
 
 
+#: JavaScript defining ``tabHeaders(root)``: every tab header (``.bk-tab``) under ``root``, through the shadow
+#: roots BokehJS draws into; prefix it to a page function's body.
+TAB_HEADERS_FN = """const tabHeaders = (root) => {
+  const found = [];
+  const walk = (r) => {
+    for (const el of r.querySelectorAll('*')) {
+      if (el.classList && el.classList.contains('bk-tab')) { found.push(el); }
+      if (el.shadowRoot) { walk(el.shadowRoot); }
+    }
+  };
+  walk(root);
+  return found;
+};"""
+
+
 def open_page(browser, base, width=1280, height=800, settle_ms=500):
     """``(context, page, errors)``: ``base + "/app"`` opened at ``width``×``height`` px, once the dashboard
     is ready; ``errors`` collects the page's uncaught errors."""

@@ -19,6 +19,7 @@ import time
 from pathlib import Path
 
 import pytest
+from browser_pages import TAB_HEADERS_FN
 
 from dashboards.testing import free_port, stop_server, wait_until_serving
 
@@ -228,17 +229,10 @@ def test_no_request_leaves_localhost(notebook):
 
 
 # The dashboard cell's tab headers: (role, aria-selected, text) of each, through the shadow roots.
-DASHBOARD_TABS_JS = """() => {
-  const found = [];
-  const walk = (root) => {
-    for (const el of root.querySelectorAll('*')) {
-      if (el.classList && el.classList.contains('bk-tab')) { found.push(el); }
-      if (el.shadowRoot) { walk(el.shadowRoot); }
-    }
-  };
-  for (const out of document.querySelectorAll('.jp-OutputArea-output')) { walk(out); }
+DASHBOARD_TABS_JS = ("() => { " + TAB_HEADERS_FN + """
+  const found = [...document.querySelectorAll('.jp-OutputArea-output')].flatMap(tabHeaders);
   return found.map(el => [el.getAttribute('role'), el.getAttribute('aria-selected'), el.textContent.trim()]);
-}"""
+}""")
 FOCUSED_TAB_JS = """() => { let el = document.activeElement;
   while (el && el.shadowRoot && el.shadowRoot.activeElement) { el = el.shadowRoot.activeElement; }
   return el ? [el.getAttribute('role'), el.textContent.trim(), el.getAttribute('aria-selected')] : null; }"""

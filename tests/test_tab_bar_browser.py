@@ -3,21 +3,14 @@ viewport, shown whole (its text not cut), and reachable with the mouse (the poin
 from __future__ import annotations
 
 import pytest
-from browser_pages import open_page
+from browser_pages import TAB_HEADERS_FN, open_page
 
 from dashboards.dashboard_common import TAB_NAMES
 
 pytestmark = pytest.mark.browser
 
-HEADERS_JS = """() => {
-  const found = [];
-  const walk = (root) => {
-    for (const el of root.querySelectorAll('*')) {
-      if (el.classList && el.classList.contains('bk-tab')) { found.push(el); }
-      if (el.shadowRoot) { walk(el.shadowRoot); }
-    }
-  };
-  walk(document);
+HEADERS_JS = ("() => { " + TAB_HEADERS_FN + """
+  const found = tabHeaders(document);
   return found.map(el => {
     const r = el.getBoundingClientRect();
     const label = el.querySelector('.bk-tab-title') || el;
@@ -26,7 +19,7 @@ HEADERS_JS = """() => {
             cut: label.scrollWidth > label.clientWidth + 1 || el.scrollWidth > el.clientWidth + 1,
             hit: hit != null && (hit === el || el.contains(hit))};
   });
-}"""
+}""")
 
 
 @pytest.mark.parametrize("width, height", [(1024, 768), (1280, 800), (1400, 900), (390, 844)])
