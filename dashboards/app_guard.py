@@ -155,6 +155,9 @@ def servable_app(title):
     if request is None:  # not a server session (e.g. ``python app.py``)
         from . import create_dashboard
         return create_dashboard().servable(title=title)
+    from .serving import tune_serving_process
+
+    tune_serving_process()  # once per process: a session as cheap as under `rollover serve`
     install_request_check()
     reason = request_refusal(request)
     session_location()

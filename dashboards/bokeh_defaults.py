@@ -34,7 +34,8 @@ Scope:
 - Bokeh 3.10 reworked this machinery (bokeh/bokeh#15322). :func:`install` patches only the Bokeh
   versions it was tested on (3.x before 3.10) and does nothing on others (with a warning); the
   private lookups are reached through :mod:`dashboards.panel_compat`.
-- :func:`dashboards.serving.serve_dashboard` installs it (``rollover serve``, the run script).
+- :func:`dashboards.serving.tune_serving_process` installs it: :func:`~dashboards.serving.serve_dashboard`
+  (``rollover serve``, the run script) before it serves, ``app.py`` at the first session of ``panel serve app.py``.
   ``ROLLOVER_BOKEH_DEFAULTS_CACHE=0`` keeps Bokeh as it is.
 - A notebook or a report export does not install it: it changes Bokeh for the whole process, and
   there it would save little.

@@ -18,11 +18,13 @@ A serving process is also made cheaper per session: Bokeh's per-session
 developer checks are off (:func:`skip_developer_checks`), Bokeh's property defaults are worked out
 once per model class (:mod:`dashboards.bokeh_defaults`), a Panel object's first model properties are
 worked out in one pass (:func:`dashboards.panel_compat.install_init_params`), and the garbage collector is warmed up,
-frozen and given a higher young-generation threshold (:func:`prepare_for_sessions`).
+frozen and given a higher young-generation threshold (:func:`prepare_for_sessions`). ``panel serve app.py``
+gets the same at its first session (:func:`tune_serving_process`).
 """
 from __future__ import annotations
 
 import argparse
+import logging
 import os
 import re
 import signal
@@ -34,8 +36,10 @@ from .connections import quiet_closed_connections
 from .hosts import LOCAL_HOSTNAMES, HostCheck, _is_loopback, validate_address, validate_allow_hosts  # noqa: F401
 from .serve_options import add_serve_options, check_num_procs, serve_arguments
 
+log = logging.getLogger(__name__)
+
 __all__ = ["LOCAL_HOSTNAMES", "DEVELOPER_CHECKS", "skip_developer_checks", "HostCheck", "install_host_check",
-           "serve_dashboard", "prepare_for_sessions", "GC_THRESHOLDS", "GC_TUNING_ENV", "check_num_procs", "PID_HEADER",
+           "serve_dashboard", "prepare_for_sessions", "tune_serving_process", "GC_THRESHOLDS", "GC_TUNING_ENV", "check_num_procs", "PID_HEADER",
            "PID_HEADER_ENV", "quiet_closed_connections", "validate_address",
            "validate_allow_hosts", "main"]
 
@@ -174,6 +178,32 @@ def prepare_for_sessions(build=None):
     gc.set_threshold(*GC_THRESHOLDS)
 
 
+_process_tuned = False
+
+
+def tune_serving_process(build=None):
+    """Make this process cheaper per session, once: :func:`skip_developer_checks`, the Bokeh defaults cache
+    (:mod:`dashboards.bokeh_defaults`), Panel's first model properties in one pass
+    (:func:`dashboards.panel_compat.install_init_params`) and :func:`prepare_for_sessions` (``build``: the
+    warm-up dashboard factory, or None to only tune the garbage collector).
+
+    Called by :func:`serve_dashboard` before it serves, and by ``app.py`` (:func:`dashboards.app_guard.servable_app`)
+    at the first session of a ``panel serve app.py`` process, so that both serving paths build a session
+    for the same CPU. Each step changes Bokeh or Python for the whole process, which is only right in a
+    process that serves: never in a notebook, a report export or the tests.
+    """
+    global _process_tuned
+    if _process_tuned:
+        return
+    _process_tuned = True
+    skip_developer_checks()
+    defaults = bokeh_defaults.install()  # a session's Bokeh defaults, worked out once per class
+    one_pass = compat.install_init_params()  # a Panel object's first model properties in one pass
+    prepare_for_sessions(build)
+    log.info("serving process tuned: Bokeh defaults cache %s, one-pass Panel properties %s",
+             "on" if defaults else "off", "on" if one_pass else "off")
+
+
 def serve_dashboard(port=5006, address="127.0.0.1", allowed_hosts=(), show=False, start=True, num_procs=1,
                     use_xheaders=False):
     """Serve one fresh dashboard per browser session at ``http://ADDRESS:PORT/app``.
@@ -210,15 +240,16 @@ def serve_dashboard(port=5006, address="127.0.0.1", allowed_hosts=(), show=False
         With ``num_procs`` > 1 this returns only in a worker, after its loop stopped.
     """
     num_procs = check_num_procs(num_procs, show=show, start=start)
-    skip_developer_checks()
-    bokeh_defaults.install()  # a session's Bokeh defaults, worked out once per class
-    compat.install_init_params()  # a Panel object's first model properties in one pass
     import panel as pn
 
     from dashboards import create_dashboard
 
     if start:  # this process serves from here on (before num_procs forks: the workers share it)
-        prepare_for_sessions(create_dashboard)
+        tune_serving_process(create_dashboard)
+    else:  # a test's or a benchmark's server: the same per-session cost, the caller's collector left alone
+        skip_developer_checks()
+        bokeh_defaults.install()
+        compat.install_init_params()
 
     parent_pid = os.getpid()
     if num_procs != 1:

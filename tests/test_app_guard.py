@@ -84,6 +84,44 @@ def test_the_first_request_of_a_process_if_foreign_gets_no_dashboard(tmp_path):
     assert "refused a session: Host" in log.read_text()
 
 
+TUNED_SCRIPT = """
+import json
+from types import SimpleNamespace
+from bokeh.document import Document
+from bokeh.settings import settings
+from panel.io.state import set_curdoc
+import dashboards
+from dashboards import bokeh_defaults
+from dashboards.app_guard import servable_app
+
+dashboards.create_dashboard = lambda: SimpleNamespace(servable=lambda title: None)  # the tuning alone
+
+request = SimpleNamespace(headers={"Host": "localhost:5006"}, remote_ip="127.0.0.1", uri="/app", arguments={},
+                          _request=SimpleNamespace(headers={"Host": "localhost:5006"}))
+context = SimpleNamespace(request=request)
+seen = [[bokeh_defaults.installed(), settings.perform_document_validation()]]
+for _ in range(2):
+    doc = Document()
+    doc._session_context = lambda: context
+    with set_curdoc(doc):
+        servable_app(title="t")
+    seen.append([bokeh_defaults.installed(), settings.perform_document_validation()])
+print(json.dumps(seen))
+"""
+
+
+def test_panel_serve_app_py_builds_sessions_as_cheaply_as_rollover_serve():
+    """app.py's first served session tunes the process like ``rollover serve`` does
+    (dashboards.serving.tune_serving_process): Bokeh's defaults cache on, the per-session document
+    validation off; a script or a notebook importing the package is left as it is."""
+    import json
+
+    out = subprocess.run([sys.executable, "-c", TUNED_SCRIPT], cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr[-3000:]
+    seen = json.loads(out.stdout.strip().splitlines()[-1])
+    assert seen == [[False, True], [True, False], [True, False]]
+
+
 def test_a_foreign_host_gets_403(panel_server):
     port = panel_server.port
     for host in (f"{EVIL}:{port}", EVIL, f"localhost.{EVIL}:{port}", f"10.0.0.5:{port}"):
