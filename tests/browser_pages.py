@@ -1,8 +1,29 @@
 """What browser tests share: the page-ready condition, reading and setting a control's value by its CSS
-class, opening the served app in a fresh context, and running a call off Playwright's event loop."""
+class, opening the served app in a fresh context, running a call off Playwright's event loop, and
+axe-core's critical and serious violations of a page or of part of it."""
 from __future__ import annotations
 
 import concurrent.futures
+from pathlib import Path
+
+#: axe-core (Deque's accessibility rules), the local copy ``scripts/test.sh`` installs with npm.
+AXE = Path(__file__).resolve().parent.parent / ".cache" / "axe" / "node_modules" / "axe-core" / "axe.min.js"
+# axe.run on the page, or on the elements a CSS selector finds (axe follows their shadow roots)
+_AXE_RUN_JS = """async (selector) => {
+  const context = selector ? document.querySelectorAll(selector) : document;
+  const r = await axe.run(context, {resultTypes: ['violations']});
+  return r.violations.filter(v => v.impact == 'critical' || v.impact == 'serious').map(v => ({
+    id: v.id, impact: v.impact, help: v.help,
+    nodes: v.nodes.slice(0, 3).map(n => [n.target, n.failureSummary.split('\\n').slice(0, 3).join(' ')])}));
+}"""
+
+
+def axe_violations(page, axe_path, selector=None):
+    """axe-core's critical and serious violations on ``page`` (or within ``selector``'s elements):
+    a list of dicts (id, impact, help, the first three nodes); axe is injected from ``axe_path`` once."""
+    if not page.evaluate("() => window.axe != null"):
+        page.add_script_tag(path=axe_path)
+    return page.evaluate(_AXE_RUN_JS, selector)
 
 READY_JS = ("() => window.Bokeh && Bokeh.documents.length > 0 && "
             "Bokeh.documents[0].get_model_by_name('obstacle_vy0:current') != null && "

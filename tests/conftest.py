@@ -135,3 +135,16 @@ def small_report():
     from rollover import Scenario
 
     return report_html(Scenario(n_durations=20))
+
+
+@pytest.fixture(scope="session")
+def axe_path():
+    """The local axe-core (browser_pages.AXE); missing: a failure on CI, a skip elsewhere."""
+    from browser_pages import AXE
+
+    if not AXE.is_file():
+        if os.environ.get("CI"):
+            pytest.fail(f"axe-core is missing at {AXE}: scripts/test.sh installs it with npm")
+        pytest.skip(f"axe-core not installed at {AXE} (bash scripts/test.sh installs it: npm install --prefix "
+                    ".cache/axe axe-core@4)")
+    return str(AXE)

@@ -7,43 +7,18 @@ axe is injected from the local copy that ``scripts/test.sh`` installs with npm
 from __future__ import annotations
 
 import json
-import os
-from pathlib import Path
 
 import pytest
+from browser_pages import axe_violations
 
 from dashboards.dashboard import TAB_NAMES, TAB_VIEWS
 from dashboards.testing import wait_for
 
 pytestmark = pytest.mark.browser
 
-ROOT = Path(__file__).resolve().parent.parent
-AXE = ROOT / ".cache" / "axe" / "node_modules" / "axe-core" / "axe.min.js"
 READY_JS = ("() => window.Bokeh && Bokeh.documents.length > 0 && "
             "Bokeh.documents[0].get_model_by_name('obstacle_vy0:current') != null && window.__rollover_a11y != null")
-RUN_JS = """async () => {
-  const r = await axe.run(document, {resultTypes: ['violations']});
-  return r.violations.filter(v => v.impact == 'critical' || v.impact == 'serious').map(v => ({
-    id: v.id, impact: v.impact, help: v.help,
-    nodes: v.nodes.slice(0, 3).map(n => [n.target, n.failureSummary.split('\\n').slice(0, 3).join(' ')])}));
-}"""
 ACTIVE_JS = "() => [...Bokeh.documents[0].all_models].find(m => m.css_classes && m.css_classes.includes('rv-tabs')).active"
-
-
-@pytest.fixture(scope="module")
-def axe_path():
-    if not AXE.is_file():
-        if os.environ.get("CI"):
-            pytest.fail(f"axe-core is missing at {AXE}: scripts/test.sh installs it with npm")
-        pytest.skip(f"axe-core not installed at {AXE} (bash scripts/test.sh installs it: npm install --prefix "
-                    ".cache/axe axe-core@4)")
-    return str(AXE)
-
-
-def _violations(page, axe_path):
-    if not page.evaluate("() => window.axe != null"):
-        page.add_script_tag(path=axe_path)
-    return page.evaluate(RUN_JS)
 
 
 def test_no_serious_violation_on_any_tab(browser, server, axe_path):
@@ -58,7 +33,7 @@ def test_no_serious_violation_on_any_tab(browser, server, axe_path):
             page.locator(".bk-tab", has_text=name).first.click()
             wait_for(lambda: page.evaluate(ACTIVE_JS) == i, f"tab {name!r} did not open")
             page.wait_for_timeout(2500 if TAB_VIEWS[i] in (("uncertainty",), ("compare",)) else 1200)
-            violations = _violations(page, axe_path)
+            violations = axe_violations(page, axe_path)
             if violations:
                 found[name] = violations
         assert found == {}, json.dumps(found, indent=1, ensure_ascii=False)
@@ -85,7 +60,7 @@ def test_no_serious_violation_in_the_report(browser, axe_path, tmp_path):
         handles = page.evaluate("""() => [...Bokeh.index.query(v => v.model.type == 'Slider')].flatMap(
             v => [...v.shadow_el.querySelectorAll('.noUi-handle')].map(h => h.getAttribute('aria-label')))""")
         assert handles and all(handles), handles  # every slider handle named
-        violations = _violations(page, axe_path)
+        violations = axe_violations(page, axe_path)
         assert violations == [], json.dumps(violations, indent=1, ensure_ascii=False)
     finally:
         context.close()

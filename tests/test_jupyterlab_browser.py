@@ -19,7 +19,7 @@ import time
 from pathlib import Path
 
 import pytest
-from browser_pages import TAB_HEADERS_FN
+from browser_pages import TAB_HEADERS_FN, axe_violations
 
 from dashboards.testing import free_port, stop_server, wait_until_serving
 
@@ -261,3 +261,14 @@ def test_the_dashboard_cell_has_the_served_pages_keyboard_tabs_and_names(noteboo
     names = [handles.nth(i).get_attribute("aria-label") for i in range(handles.count())]
     assert names and all(names), names
     assert not notebook.errors, notebook.errors
+
+
+def test_no_serious_violation_in_the_notebooks_outputs(notebook, axe_path):
+    """axe-core on the executed notes' outputs (the dashboard cell and the figures; JupyterLab's own UI is
+    not ours): no critical or serious violation, as on the served page and in the report."""
+    page = notebook.page
+    _wait(lambda: all(t[0] == "tab" for t in page.evaluate(DASHBOARD_TABS_JS)) and page.evaluate(DASHBOARD_TABS_JS),
+          "the dashboard cell's accessibility script did not run", timeout=30)
+    violations = axe_violations(page, axe_path, ".jp-OutputArea-output")
+    assert violations == [], json.dumps(violations, indent=1, ensure_ascii=False)
+
