@@ -178,6 +178,15 @@ def prepare_for_sessions(build=None):
     gc.set_threshold(*GC_THRESHOLDS)
 
 
+def cheaper_sessions():
+    """The per-session speed-ups that leave the garbage collector alone: :func:`skip_developer_checks`, the
+    Bokeh defaults cache and Panel's one-pass first properties. Returns whether the last two are on."""
+    skip_developer_checks()
+    defaults = bokeh_defaults.install()  # a session's Bokeh defaults, worked out once per class
+    one_pass = compat.install_init_params()  # a Panel object's first model properties in one pass
+    return defaults, one_pass
+
+
 _process_tuned = False
 
 
@@ -196,9 +205,7 @@ def tune_serving_process(build=None):
     if _process_tuned:
         return
     _process_tuned = True
-    skip_developer_checks()
-    defaults = bokeh_defaults.install()  # a session's Bokeh defaults, worked out once per class
-    one_pass = compat.install_init_params()  # a Panel object's first model properties in one pass
+    defaults, one_pass = cheaper_sessions()
     prepare_for_sessions(build)
     log.info("serving process tuned: Bokeh defaults cache %s, one-pass Panel properties %s",
              "on" if defaults else "off", "on" if one_pass else "off")
@@ -247,9 +254,7 @@ def serve_dashboard(port=5006, address="127.0.0.1", allowed_hosts=(), show=False
     if start:  # this process serves from here on (before num_procs forks: the workers share it)
         tune_serving_process(create_dashboard)
     else:  # a test's or a benchmark's server: the same per-session cost, the caller's collector left alone
-        skip_developer_checks()
-        bokeh_defaults.install()
-        compat.install_init_params()
+        cheaper_sessions()
 
     parent_pid = os.getpid()
     if num_procs != 1:
