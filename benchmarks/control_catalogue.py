@@ -101,7 +101,32 @@ def controls(dash, root):
             elif boxed and f"rv-w-{boxed}" in by_class:
                 label = by_class[f"rv-w-{boxed}"].name
         out.append((label or control_name(w), w))
-    return out
+    return out + grouped_sliders(root)
+
+
+class GroupedSlider:
+    """A slider of a :class:`~dashboards.slider_group.SliderGroup`: the page sends its value as a message
+    ``{key, value}`` (:meth:`~dashboards.slider_group.SliderGroup.receive`), not as a widget's property."""
+
+    def __init__(self, group, key):
+        self.group, self.key = group, key
+        self.name = next(i["label"] for i in group.items if i["key"] == key)
+        self.css_classes = [f"rv-w-{key}"]
+
+    @property
+    def value(self):
+        return self.group.values[self.key]
+
+    def page_values(self, doc):
+        """The value the page's element holds for this slider (one per model in ``doc``)."""
+        return [m.data.values.get(self.key) for _, (m, _) in self.group._models.items() if m.document is doc]
+
+
+def grouped_sliders(root):
+    """``[(label, GroupedSlider)]`` of every slider group of ``root``."""
+    from dashboards.slider_group import SliderGroup
+
+    return [(s.name, s) for g in root.select(SliderGroup) for s in (GroupedSlider(g, k) for k in g.keys)]
 
 
 def client_property(widget):
@@ -169,12 +194,11 @@ class _Records(logging.Handler):
 
 def try_value(dash, doc, label, widget, prop, pname, value):
     """``(outcome, message)`` of sending ``value`` for ``widget``'s ``prop`` as a page would."""
-    from html import unescape
-
     from dashboards import panel_compat as compat
-    from dashboards.controls import label_name_unit
 
     dash.input_guard._set("")
+    if isinstance(widget, GroupedSlider):
+        return _try_grouped(dash, doc, label, widget, value)
     held = getattr(widget, pname)
     models = [m for m in _models(widget) if m.document is doc]  # a hidden tab's models are not on the page
     valid_for_bokeh = all(m.lookup(prop).property.is_valid(value) for m in models if prop in m.properties())
@@ -198,19 +222,53 @@ def try_value(dash, doc, label, widget, prop, pname, value):
         for lg, handlers, propagate in saved:
             lg.handlers[:] = handlers
             lg.propagate = propagate
-    message = unescape(_message(dash))
     if raised is not None or "Traceback" in err.getvalue() or any(r.exc_info for r in handler.records):
         return "traceback", f"{type(raised).__name__ if raised else 'logged'}: {raised or err.getvalue()[-200:]}"
     now = getattr(widget, pname)
     moved = not _same(now, held)
     expected = compat.widget_properties(widget, {pname: now}).get(prop, None)
     model_back = all(_same(_model_value(m, prop, expected), expected) for m in models if prop in m.properties())
+    return _outcome(dash, label, moved, model_back)
+
+
+def _outcome(dash, label, moved, back):
+    from html import unescape
+
+    from dashboards.controls import label_name_unit
+
+    message = unescape(_message(dash))
     if not message:
         return ("accepted" if moved else "silent"), ""
     name, unit = label_name_unit(label)
     name = re.sub(r"\s*\([^)]*\)$", "", name)  # "Vehicles to compare (2–4; ...)": its name without the hint
     names_it = name in message and (unit in ("", "-") or unit in message)
-    return ("clear" if names_it and not moved and model_back else "unclear"), message
+    return ("clear" if names_it and not moved and back else "unclear"), message
+
+
+def _try_grouped(dash, doc, label, slider, value):
+    """:func:`try_value` for a slider of a slider group: the page's message, then the held value shown again."""
+    held = slider.value
+    handler, err = _Records(), io.StringIO()
+    loggers = [logging.getLogger(n) for n in ("", "panel", "bokeh", "param", "dashboards")]
+    saved = [(lg, lg.handlers[:], lg.propagate) for lg in loggers]
+    for lg in loggers:
+        lg.handlers[:] = [handler]
+        lg.propagate = False
+    raised = None
+    try:
+        with contextlib.redirect_stderr(err):
+            slider.group.receive(slider.key, value)
+    except Exception as exc:  # noqa: BLE001 - what the census counts
+        raised = exc
+    finally:
+        for lg, handlers, propagate in saved:
+            lg.handlers[:] = handlers
+            lg.propagate = propagate
+    if raised is not None or "Traceback" in err.getvalue() or any(r.exc_info for r in handler.records):
+        return "traceback", f"{type(raised).__name__ if raised else 'logged'}: {raised or err.getvalue()[-200:]}"
+    moved = not _same(slider.value, held)
+    back = all(_same(v, slider.value) for v in slider.page_values(doc))
+    return _outcome(dash, label, moved, back)
 
 
 def census():
@@ -224,7 +282,9 @@ def census():
     for tab in range(len(dash.tabs)):
         dash.tabs.active = tab
         for label, widget in found:
-            if id(widget) in results or not any(m.document is doc for m in _models(widget)):
+            shown = widget.page_values(doc) if isinstance(widget, GroupedSlider) else [
+                m for m in _models(widget) if m.document is doc]
+            if id(widget) in results or not shown:
                 continue
             results[id(widget)] = _try_control(dash, doc, label, widget)
     dash.tabs.active = 0
@@ -240,7 +300,10 @@ def _try_control(dash, doc, label, widget):
     import panel as pn
 
     kind = type(widget).__name__
-    prop, pname = client_property(widget)
+    if isinstance(widget, GroupedSlider):
+        prop, pname = "message", "value"
+    else:
+        prop, pname = client_property(widget)
     if isinstance(widget, pn.widgets.CompositeWidget):  # no value of its own on the page: its parts are tried
         return dict(control=label, widget=kind, property="(parts)", tried=0, **{o: 0 for o in OUTCOMES}), []
     if kind in NOT_TRIED or prop is None:

@@ -35,7 +35,7 @@ from . import panel_compat as compat
 
 __all__ = ["SLIDERS", "KmhSlider", "slider", "choice", "duration_input", "INERTIA_OPTIONS", "InputGuard",
            "number_check", "index_check", "option_check", "slider_checks", "label_name_unit", "sliders_of",
-           "declaration", "sidebar_cards", "value_box", "typed_slider", "duration_check", "DURATION_ORDER",
+           "declaration", "declaration_of", "sidebar_cards", "duration_check", "DURATION_ORDER",
            "bounded_number_check", "range_check", "upload_check", "widget_checks", "UNCHECKED_WIDGETS", "control_name"]
 
 log = logging.getLogger(__name__)
@@ -52,6 +52,11 @@ def sidebar_cards(table):
     for p in sorted((p for p in table if p.card), key=lambda p: p.card_order):
         cards.setdefault(p.card, []).append(p)
     return cards
+
+
+def declaration_of(name, table=PARAMETERS):
+    """The declaration (:class:`rollover.parameters.Parameter`) named ``name`` in ``table``."""
+    return next(p for p in table if p.name == name)
 
 
 def declaration(owner, name):
@@ -427,28 +432,6 @@ def duration_input(owner, name, step=None):
     """A number input for Δt min/max, linked to the scenario (step: the declaration's)."""
     step = declaration(owner, name).step if step is None else step
     return pn.widgets.FloatInput.from_param(owner.param[name], step=step, css_classes=[f"rv-w-{name}"], width=130)
-
-
-def value_box(key, slider_widget):
-    """A box to type the value of slider ``key`` in its own unit, following the slider both ways.
-
-    No ``start``/``end`` of its own: a typed value outside the parameter's range reaches the input
-    guard (add the box with :func:`slider_checks`), which refuses it with a message in the unit
-    instead of the box silently clamping it. A value beyond the slider's ends but inside the range
-    is accepted (the slider's handle then sits at its end).
-    """
-    box = pn.widgets.FloatInput(value=slider_widget.value, step=slider_widget.step, width=92, margin=(16, 6, 6, 0),
-                                css_classes=[f"rv-w-{key}-box", "rv-value-box"])
-    box.link(slider_widget, value="value", bidirectional=True)
-    return box
-
-
-def typed_slider(widgets, key, owner, guard):
-    """The slider ``widgets[key]`` beside its :func:`value_box` (kept as ``widgets[key + "_box"]`` and
-    guarded like the slider), as one row for the sidebar."""
-    box = widgets[f"{key}_box"] = value_box(key, widgets[key])
-    guard.add(box, slider_checks(key, owner))  # (a box sends value_throttled too)
-    return pn.Row(widgets[key], box, sizing_mode="stretch_width", margin=0)
 
 
 def slider_checks(key, owner):

@@ -135,7 +135,7 @@ class RolloverDashboard(pn.viewable.Viewer):
             self.families[key].build()
         self.validity = ValidityView(scenario=s)
         self.speed_table = SpeedTableView(scenario=s)
-        self.control_notes = ControlNotes(scenario=s)
+        self.control_notes = ControlNotes(scenario=s, in_groups=C.SLIDERS)
         self.paper_view = PaperCheckView(scenario=s)
         self.equations = EquationsView()
         self.vehicle = VehicleCard(pn.widgets.Select.from_param(self.param.preset, css_classes=["rv-w-preset"],
@@ -235,8 +235,9 @@ class RolloverDashboard(pn.viewable.Viewer):
         tabs.param.watch(self._on_tab, "active")
         self.input_guard.add(tabs, {"active": C.index_check("Tab", lambda: len(tabs.objects))})
         self.report_button = self._report_button()
-        side = L.sidebar(self.widgets, self.control_notes.notes, self.vehicle,
-                         owners={"coach": self.coach, "scenario": self.scenario}, guard=self.input_guard)
+        side = L.sidebar(self.widgets, self.control_notes, self.vehicle)
+        #: Slider key -> the :class:`~dashboards.slider_group.SliderGroup` that shows it on the page.
+        self.slider_groups = {k: g for g in self.control_notes.groups for k in g.keys}
         return L.page(L.header(self.report_button), tabs, [self.speed_table.table, self.speed_table.standards,
                                                          self.engine_view],
                       side, [self.input_message, self.validity.alert, self.url_check])

@@ -118,8 +118,13 @@ class VerdictView(ScenarioView):
 
 SWEEP_JS = """
 const button = cb_obj.origin != null ? cb_obj.origin : cb_obj;  // (an event's model)
-const slider = [...button.document.all_models].find(
+// the V_y0 slider: a slider group's control (dashboards.slider_group) or a Bokeh slider model
+const key = SLIDER_CLASS.replace(/^rv-w-/, "");
+const shown = ((window.__rollover_controls || {})[key] || []).filter((c) => c.el.isConnected);
+const model = [...button.document.all_models].find(
   (m) => m.css_classes != null && m.css_classes.includes(SLIDER_CLASS) && "value" in m && "end" in m);
+const slider = shown.length ? shown[shown.length - 1] : model == null ? null :
+  {get: () => model.value, set: (v) => { model.value = v; }, start: model.start, end: model.end};
 if (slider == null) { return; }
 const all = window.__rollover_sweeps || (window.__rollover_sweeps = {});
 const state = all[button.id] || (all[button.id] = {timer: null, direction: 1});
@@ -131,10 +136,10 @@ if (state.timer != null) {
 }
 button.label = STOP;
 state.timer = setInterval(() => {
-  let v = slider.value + state.direction * STEP;
+  let v = slider.get() + state.direction * STEP;
   if (v >= slider.end) { v = slider.end; state.direction = -1; }
   else if (v <= slider.start) { v = slider.start; state.direction = 1; }
-  slider.value = Math.round(v * 1e6) / 1e6;
+  slider.set(Math.round(v * 1e6) / 1e6);
 }, PERIOD);
 """
 

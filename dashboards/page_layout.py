@@ -12,6 +12,7 @@ from . import controls as C
 from .accessibility import LAYOUT_CSS, WRAP_CSS
 from .dashboard_common import CSS
 from .glossary_view import AboutView
+from .slider_group import SliderGroup
 
 __all__ = ["placed_when_shown", "sidebar", "header", "first_screen", "page"]
 
@@ -51,27 +52,43 @@ def _label(text):
     return pn.pane.HTML(f"<b>{html.escape(text)}</b>", margin=(0, 10))
 
 
-def sidebar(widgets, notes, vehicle, owners, guard):
+def sidebar(widgets, control_notes, vehicle):
     """The sidebar: the Vehicle card (a :class:`~dashboards.vehicle_card.VehicleCard`), then one card per
-    group of :func:`dashboards.controls.sidebar_cards`, each control with its note (``notes[key]``); each
-    slider beside its typed-value box (guarded by ``guard``; ``owners`` maps a declaration's owner to its object)."""
+    group of :func:`dashboards.controls.sidebar_cards`. A card's consecutive sliders are one
+    :class:`~dashboards.slider_group.SliderGroup` (each with its typed value and its note), drawn from the
+    Panel sliders ``widgets[key]`` that hold the values; a choice has its label and its note
+    (``control_notes.notes``) as panes of their own."""
+    notes = control_notes.notes
     files = vehicle.files_row()
     card = pn.Card(vehicle.preset, notes["preset"], vehicle.reset, files, vehicle.notes_pane, title="Vehicle", **_CARD)
     placed_when_shown(card, files, vehicle.message)
     cards = [card]
     for title, specs in C.sidebar_cards(PARAMETERS).items():
-        items, inputs = [], []  # number boxes (Δt min/max) share one row
+        items, inputs, run = [], [], {}  # number boxes (Δt min/max) share one row; run: consecutive sliders
+
+        def end_run():
+            if run:
+                group = SliderGroup(dict(run), {k: C.declaration_of(k).keyboard_step for k in run},
+                                    css_classes=["rv-slider-card"])
+                control_notes.groups.append(group)
+                items.append(group)
+                run.clear()
+
         for spec in specs:
+            if spec.control == "slider":
+                run[spec.name] = widgets[spec.name]
+                continue
+            end_run()
             if spec.control == "number":
                 inputs.append(widgets[spec.name])
                 continue
             if spec.control == "choice":
                 items.append(_label(spec.label))
-            items.append(C.typed_slider(widgets, spec.name, owners[spec.owner], guard) if spec.control == "slider"
-                         else widgets[spec.name])
+            items.append(widgets[spec.name])
             note = _NOTE_OF.get(spec.name, spec.name)
             if note in notes:
                 items.append(notes[note])
+        end_run()
         if inputs:
             items.append(pn.Row(*inputs))
         items += [widgets[key] for key in _CARD_EXTRAS.get(title, ())]

@@ -33,7 +33,7 @@ from __future__ import annotations
 import warnings
 
 __all__ = ["TESTED", "version_tuple", "in_range", "hook_enabled",
-           "wrap_process_events", "widget_models", "widget_properties", "mark_own_change", "guard_json_patches",
+           "wrap_process_events", "client_change", "widget_models", "widget_properties", "mark_own_change", "guard_json_patches",
            "bokeh_property_lookups", "replace_attribute", "install_init_params", "uninstall_init_params",
            "panel_dist", "wrap_notebook_diff",
            "process_wide_config", "set_process_wide_config", "arrived_request", "listening_port",
@@ -99,6 +99,12 @@ def wrap_process_events(widget, process):
 
     widget._process_events = process_events  # the instance's entry point for client changes
     return True
+
+
+def client_change(widget, events):
+    """Apply ``events`` (Bokeh property name -> value) to ``widget`` as a client's change would be applied
+    (through the input guard when one wraps it): a value the page sends by a message rather than a property."""
+    widget._process_events(events)
 
 
 def widget_models(widget):

@@ -254,14 +254,18 @@ class ValidityView(pn.viewable.Viewer):
 
 
 class ControlNotes(pn.viewable.Viewer):
-    """The sidebar's notes under the controls (:func:`rollover.notes.control_notes`, the preset's provenance),
-    ``notes[control key]`` one HTML pane each."""
+    """The sidebar's notes under the controls (:func:`rollover.notes.control_notes`, the preset's provenance):
+    ``texts[control key]`` the HTML of each; ``notes[key]`` an HTML pane for a note shown on its own (under a
+    choice or the preset), and each :class:`~dashboards.slider_group.SliderGroup` in ``groups`` shows its
+    sliders' notes."""
 
     scenario = param.ClassSelector(class_=Scenario, doc="The scenario described.")
+    texts = param.Dict(default={}, doc="Control key -> its note (HTML; empty for none).")
 
-    def __init__(self, **params):
+    def __init__(self, in_groups=(), **params):
         super().__init__(**params)
-        self.notes = {k: _html(f"rv-note-{k}", margin=(0, 10)) for k in CONTROL_NOTES}
+        self.notes = {k: _html(f"rv-note-{k}", margin=(0, 10)) for k in CONTROL_NOTES if k not in in_groups}
+        self.groups = []
 
     def update(self):
         """(Nothing to plot: the notes are text.)"""
@@ -270,10 +274,15 @@ class ControlNotes(pn.viewable.Viewer):
         c = self.scenario.coach
         notes = control_notes(self.scenario)
         notes["preset"] = provenance_note(c.source, c.assumptions, c.g)
+        self.texts = texts = {k: f'<div class="rv-ctl-note">{html.escape(notes[k])}</div>' if notes.get(k) else ""
+                              for k in CONTROL_NOTES}
         for key, pane in self.notes.items():
-            text = f'<div class="rv-ctl-note">{html.escape(notes.get(key, ""))}</div>' if notes.get(key) else ""
-            if pane.object != text:
-                pane.object = text
+            if pane.object != texts[key]:
+                pane.object = texts[key]
+        for group in self.groups:
+            shown = {k: texts[k] for k in group.keys if k in texts}
+            if shown != group.notes:
+                group.notes = shown
 
     def __panel__(self):
         return pn.Column(*self.notes.values(), sizing_mode="stretch_width")

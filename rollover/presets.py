@@ -111,14 +111,23 @@ def _preset_from_entry(entry):
                   assumed_inputs=dict(entry.get("assumed_inputs", {})))
 
 
+#: path -> ((mtime, size), presets) of the files read (a dashboard session asks for the presets a dozen times).
+_READ = {}
+
+
 def _load(path=None):
-    presets = {PAPER_PRESET: Preset(PAPER_PRESET, _PAPER_SOURCE)}
     path = Path(path) if path is not None else _presets_path()
     # a missing file is an error, not an empty list: it means a broken install (see rollover.resources)
-    for entry in json.loads(path.read_text(encoding="utf-8"))["presets"]:
-        preset = _preset_from_entry(entry)
-        presets[preset.name] = preset
-    return presets
+    stat = path.stat()
+    stamp = (stat.st_mtime_ns, stat.st_size)
+    read = _READ.get(path)
+    if read is None or read[0] != stamp:
+        presets = {PAPER_PRESET: Preset(PAPER_PRESET, _PAPER_SOURCE)}
+        for entry in json.loads(path.read_text(encoding="utf-8"))["presets"]:
+            preset = _preset_from_entry(entry)
+            presets[preset.name] = preset
+        read = _READ[path] = (stamp, presets)
+    return dict(read[1])
 
 
 def load_presets(path=None):

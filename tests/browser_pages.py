@@ -1,10 +1,12 @@
-"""What browser tests share: the page-ready condition, reading and setting a control's value by its CSS
-class, opening the served app in a fresh context, running a call off Playwright's event loop, and
+"""What browser tests share: the page-ready condition, reading, setting and dragging a control's value by
+its CSS class, opening the served app in a fresh context, running a call off Playwright's event loop, and
 axe-core's critical and serious violations of a page or of part of it."""
 from __future__ import annotations
 
 import concurrent.futures
 from pathlib import Path
+
+from dashboards.testing import wait_for
 
 #: axe-core (Deque's accessibility rules), the local copy ``scripts/test.sh`` installs with npm.
 AXE = Path(__file__).resolve().parent.parent / ".cache" / "axe" / "node_modules" / "axe-core" / "axe.min.js"
@@ -25,13 +27,65 @@ def axe_violations(page, axe_path, selector=None):
         page.add_script_tag(path=axe_path)
     return page.evaluate(_AXE_RUN_JS, selector)
 
-READY_JS = ("() => window.Bokeh && Bokeh.documents.length > 0 && "
-            "Bokeh.documents[0].get_model_by_name('obstacle_vy0:current') != null && "
-            "window.__rollover_a11y != null")
-VALUE_JS = """(cls) => [...Bokeh.documents[0].all_models].find(
-  m => m.css_classes && m.css_classes.includes(cls) && 'value' in m).value"""
-SET_JS = """([cls, value]) => { [...Bokeh.documents[0].all_models].find(
-  m => m.css_classes && m.css_classes.includes(cls) && 'value' in m).value = value; }"""
+#: The served dashboard is ready for a person: the first plot's data, the accessibility script and the sidebar's
+#: sliders (the slider groups' page elements, ``dashboards.slider_group``) are in the page.
+CONTROLS_READY_JS = ("() => window.Bokeh && Bokeh.documents.length > 0 && window.__rollover_controls != null && "
+                     "['mass', 'lateral_speed', 'k1', 'roll_stiffness'].every(k => (window.__rollover_controls[k] || [])"
+                     ".some(c => c.el.isConnected))")
+READY_JS = ("() => (" + CONTROLS_READY_JS + ")() && "
+            "Bokeh.documents[0].get_model_by_name('obstacle_vy0:current') != null && window.__rollover_a11y != null")
+#: JavaScript defining ``control(cls)``: the control of CSS class ``cls`` as {get(), set(v)}: a Bokeh widget
+#: model, a sidebar slider of a slider group (``rv-w-KEY``: its value as the page holds it; set: as the
+#: slider would send it) or its typed-value box (``rv-w-KEY-box``: the number the box shows).
+CONTROL_FN = """const control = (cls) => {
+  const m = [...Bokeh.documents[0].all_models].find(x => x.css_classes && x.css_classes.includes(cls) && 'value' in x);
+  if (m != null) { return {get: () => m.value, set: (v) => { m.value = v; }}; }
+  const box = /^rv-w-(.*)-box$/.exec(cls);
+  const key = box ? box[1] : cls.replace(/^rv-w-/, '');
+  const shown = ((window.__rollover_controls || {})[key] || []).filter(c => c.el.isConnected);
+  const c = shown[shown.length - 1];
+  if (c == null) { throw new Error('no control ' + cls); }
+  if (!box) { return c; }
+  const input = c.el.querySelector('.rv-value-box input');
+  return {get: () => Number(input.value), set: (v) => { c.set(v); }};
+};"""
+VALUE_JS = "(cls) => { " + CONTROL_FN + " return control(cls).get(); }"
+SET_JS = "([cls, value]) => { " + CONTROL_FN + " control(cls).set(value); }"
+
+
+def drag_slider(page, cls, dx, tries=3):
+    """Drag the slider of CSS class ``cls`` by ``dx`` pixels with the mouse (a real drag, several moves),
+    from where its thumb is: a sidebar slider (a native range input of a slider group) or a Bokeh slider's
+    handle. Tries again if the thumb was missed; returns (value before, value after)."""
+    before = page.evaluate(VALUE_JS, cls)
+    for _ in range(tries):
+        page.wait_for_timeout(400)  # (the text that follows a change, 250 ms later, can move the sidebar)
+        track = page.locator(f".{cls} input[type=range]")
+        if track.count():
+            track = track.first
+            track.scroll_into_view_if_needed()
+            box = track.bounding_box()
+            lo, hi = (float(track.get_attribute(a)) for a in ("min", "max"))
+            value = float(track.input_value())
+            thumb = 8  # about half the thumb's width [px]: its centre runs from the track's start + 8 to its end - 8
+            x = box["x"] + thumb + (value - lo) / (hi - lo) * (box["width"] - 2 * thumb)
+        else:
+            handle = page.locator(f".{cls} .noUi-handle").first
+            handle.scroll_into_view_if_needed()
+            box = handle.bounding_box()
+            x = box["x"] + box["width"] / 2
+        y = box["y"] + box["height"] / 2
+        page.mouse.move(x, y)
+        page.mouse.down()
+        page.mouse.move(x + dx, y, steps=6)
+        page.mouse.up()
+        try:
+            wait_for(lambda: page.evaluate(VALUE_JS, cls) != before, f"slider {cls} did not move", timeout=3.0)
+            break
+        except AssertionError:
+            continue
+    wait_for(lambda: page.evaluate(VALUE_JS, cls) != before, f"slider {cls} did not move", timeout=1.0)
+    return before, page.evaluate(VALUE_JS, cls)
 
 
 #: JavaScript defining ``tabHeaders(root)``: every tab header (``.bk-tab``) under ``root``, through the shadow

@@ -9,15 +9,13 @@ from __future__ import annotations
 import json
 
 import pytest
-from browser_pages import axe_violations
+from browser_pages import READY_JS, axe_violations
 
 from dashboards.dashboard import TAB_NAMES, TAB_VIEWS
 from dashboards.testing import wait_for
 
 pytestmark = pytest.mark.browser
 
-READY_JS = ("() => window.Bokeh && Bokeh.documents.length > 0 && "
-            "Bokeh.documents[0].get_model_by_name('obstacle_vy0:current') != null && window.__rollover_a11y != null")
 ACTIVE_JS = "() => [...Bokeh.documents[0].all_models].find(m => m.css_classes && m.css_classes.includes('rv-tabs')).active"
 
 

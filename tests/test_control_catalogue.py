@@ -16,5 +16,7 @@ def test_every_control_refuses_every_bad_value_clearly():
     kinds = {r["widget"] for r in rows if r["tried"]}
     # the walk reached the sidebar, the tabs, Compare, Uncertainty, the motion player and the upload
     assert {"FloatSlider", "FloatInput", "RadioButtonGroup", "Checkbox", "Select", "MultiChoice", "IntInput",
-            "RangeSlider", "Player", "FileInput", "Tabs"} <= kinds, kinds
-    assert len(cases) > 500
+            "RangeSlider", "Player", "FileInput", "Tabs", "GroupedSlider"} <= kinds, kinds
+    grouped = {r["control"] for r in rows if r["widget"] == "GroupedSlider" and r["tried"]}
+    assert len(grouped) == 15, grouped  # every sidebar slider, reached through its slider group
+    assert len(cases) > 390  # (a sidebar slider and its typed value are one page element, one path)

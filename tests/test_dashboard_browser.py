@@ -9,6 +9,7 @@ from __future__ import annotations
 
 
 import pytest
+from browser_pages import READY_JS, SET_JS, VALUE_JS, drag_slider
 
 from dashboards.testing import wait_for
 
@@ -20,18 +21,11 @@ SOURCE_JS = """(name) => {
   const s = doc.get_model_by_name(name);
   return s == null ? null : Array.from(s.data.k, x => Number.isFinite(x) ? x : null);
 }"""
-SLIDER_JS = """(cls) => {
-  const doc = Bokeh.documents[0];
-  const m = [...doc.all_models].find(m => m.css_classes && m.css_classes.includes(cls) && 'value' in m);
-  return m == null ? null : m.value;
-}"""
 MODEL_JS = """(cls) => {
   const doc = Bokeh.documents[0];
   const m = [...doc.all_models].find(m => m.css_classes && m.css_classes.includes(cls));
   return m == null ? null : {visible: m.visible, text: m.text == null ? null : String(m.text)};
 }"""
-READY_JS = ("() => window.Bokeh && Bokeh.documents.length > 0 && "
-            "Bokeh.documents[0].get_model_by_name('obstacle_vy0:current') != null")
 
 
 class Session:
@@ -56,7 +50,7 @@ class Session:
         return self.page.evaluate(SOURCE_JS, name)
 
     def slider(self, key):
-        return self.page.evaluate(SLIDER_JS, f"rv-w-{key}")
+        return self.page.evaluate(VALUE_JS, f"rv-w-{key}")
 
     def model(self, cls):
         """``visible`` and ``text`` of the Bokeh model carrying a CSS class (a pane's model)."""
@@ -69,29 +63,8 @@ class Session:
         return self.page.locator(".rv-table ~ .rv-outcome [data-outcome]").inner_text()
 
     def drag(self, key, dx):
-        """Drag a slider's handle by ``dx`` pixels with the mouse (a real drag, several moves).
-
-        Waits first for the text that follows a change (the notes, 250 ms later) to settle, since
-        it can move the sidebar's sliders; tries a second time if the handle was missed.
-        """
-        before = self.slider(key)
-        for _ in range(2):
-            self.page.wait_for_timeout(400)
-            handle = self.page.locator(f".rv-w-{key} .noUi-handle").first
-            handle.scroll_into_view_if_needed()
-            box = handle.bounding_box()
-            x, y = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
-            self.page.mouse.move(x, y)
-            self.page.mouse.down()
-            self.page.mouse.move(x + dx, y, steps=6)
-            self.page.mouse.up()
-            try:
-                self.wait(lambda: self.slider(key) != before, f"slider {key} did not move", timeout=3.0)
-                break
-            except AssertionError:
-                continue
-        self.wait(lambda: self.slider(key) != before, f"slider {key} did not move", timeout=1.0)
-        return before, self.slider(key)
+        """Drag a slider by ``dx`` pixels with the mouse (:func:`browser_pages.drag_slider`)."""
+        return drag_slider(self.page, f"rv-w-{key}", dx)
 
     def open_tab(self, name):
         self.page.locator(".bk-tab", has_text=name).first.click()
@@ -191,8 +164,7 @@ def test_k1_slider_after_switching_the_inertia_source(session):
 
 def test_motion_view_scrubs_in_the_browser(session):
     page = session.page
-    page.evaluate("""() => { const m = [...Bokeh.documents[0].all_models].find(
-        m => m.css_classes && m.css_classes.includes('rv-w-lateral_speed')); m.value = 50.0; }""")
+    page.evaluate(SET_JS, ["rv-w-lateral_speed", 50.0])
     session.open_tab("§3.2 Motion and V2")
     frames = """() => { const d = Bokeh.documents[0]; const f = d.get_model_by_name('motion:frames');
                         const b = d.get_model_by_name('motion:body');

@@ -29,21 +29,31 @@ def model(widget):
     return m
 
 
+def group_model(dash, key):
+    """The slider group showing slider ``key`` and the data model of its page element."""
+    group = dash.slider_groups[key]
+    (m, _), = group._models.values()
+    return group, m.data
+
+
 def test_v_y0_out_of_range_says_km_h_and_snaps_back(dash):
-    w = dash.widgets["lateral_speed"]
+    group, data = group_model(dash, "lateral_speed")
     held_ms = dash.scenario.lateral_speed
-    held = w.value
-    w._process_events({"value": 500.0})
+    held = group.values["lateral_speed"]
+    revision = data.revision
+    group.receive("lateral_speed", 500.0)
     assert "V_y0 must lie in [0, 60] km/h (got 500 km/h)" in message(dash)
     assert "16.66" not in message(dash) and "138.8" not in message(dash)  # no m/s under a km/h label
     assert dash.scenario.lateral_speed == held_ms
-    assert w.value == held and model(w).value == held  # the page's slider is sent the held value
+    # the page is answered with the held value (its box and slider snap back)
+    assert data.values["lateral_speed"] == held and data.revision == revision + 1
     # the next accepted value clears it, also when it equals the held one
-    w._process_events({"value": held})
+    group.receive("lateral_speed", held)
     assert message(dash) == ""
-    w._process_events({"value": 500.0})
-    w._process_events({"value": 30.0})
+    group.receive("lateral_speed", 500.0)
+    group.receive("lateral_speed", 30.0)
     assert message(dash) == "" and math.isclose(to_kmh(dash.scenario.lateral_speed), 30.0, rel_tol=1e-12)
+    assert data.values["lateral_speed"] == 30.0
 
 
 @pytest.mark.parametrize("key, value, expected", [
@@ -90,8 +100,8 @@ def test_next_valid_move_works_after_a_refusal(dash):
 
 @pytest.mark.parametrize("value", [None, "abc", [1, 2]])
 def test_document_patch_bokeh_refuses_gives_a_message(dash, value, caplog):
-    """What the page sends as a PATCH-DOC: Bokeh's validation of Slider.value refuses it."""
-    w = dash.widgets["lateral_speed"]
+    """What a modified page can send as a PATCH-DOC: Bokeh's validation of a number box's value refuses it."""
+    w = dash.widgets["duration_min"]
     m = model(w)
     sent = []
     dash.doc.on_change(lambda e: sent.append((getattr(e, "model", None), getattr(e, "attr", None),
@@ -99,9 +109,25 @@ def test_document_patch_bokeh_refuses_gives_a_message(dash, value, caplog):
     with caplog.at_level(logging.WARNING):
         dash.doc.apply_json_patch({"events": [{"kind": "ModelChanged", "model": {"id": m.id}, "attr": "value",
                                                "new": value}]})
-    assert "V_y0 must be a number in km/h" in message(dash)
-    assert (m, "value", w.value) in sent  # the page's slider is told the held value again
+    assert "Δt min must be a number in s" in message(dash)
+    assert (m, "value", w.value) in sent  # the page's box is told the held value again
     assert not any(r.exc_info for r in caplog.records)  # a one-line warning, no traceback
+
+
+@pytest.mark.parametrize("value", [None, "abc", [1, 2], 500.0])
+def test_a_patch_of_a_slider_groups_values_goes_through_the_checks(dash, value, caplog):
+    """A modified page may patch the slider group's ``values`` instead of sending a message: the same
+    check and message, the held value sent back, no traceback."""
+    group, data = group_model(dash, "lateral_speed")
+    held_ms, held = dash.scenario.lateral_speed, dict(group.values)
+    revision = data.revision
+    with caplog.at_level(logging.WARNING):
+        dash.doc.apply_json_patch({"events": [{"kind": "ModelChanged", "model": {"id": data.id}, "attr": "values",
+                                               "new": {**held, "lateral_speed": value}}]})
+    assert "V_y0 must" in message(dash) and "km/h" in message(dash)
+    assert dash.scenario.lateral_speed == held_ms
+    assert dict(data.values) == held and data.revision == revision + 1
+    assert not any(r.exc_info for r in caplog.records)
 
 
 def test_a_killed_browser_is_one_quiet_line(caplog):
@@ -135,7 +161,7 @@ def test_an_unknown_patch_event_kind_and_a_deeply_nested_value_are_refused_quiet
 
     A websocket message nested deeper than Python's JSON decoder takes fails in Bokeh's protocol layer,
     before the document sees it; that is Bokeh's to answer (it closes the connection)."""
-    slider = model(dash.widgets["lateral_speed"])
+    slider = model(dash.widgets["duration_max"])
     deep = 0.0
     for _ in range(50_000):
         deep = [deep]

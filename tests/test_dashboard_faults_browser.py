@@ -10,18 +10,21 @@ from __future__ import annotations
 
 
 import pytest
+from browser_pages import CONTROL_FN, READY_JS
 
 from dashboards.testing import wait_for
 
 
 pytestmark = pytest.mark.browser
 
-READY_JS = ("() => window.Bokeh && Bokeh.documents.length > 0 && "
-            "Bokeh.documents[0].get_model_by_name('obstacle_vy0:current') != null")
 FIND_JS = """(cls) => [...Bokeh.documents[0].all_models].find(m => m.css_classes && m.css_classes.includes(cls)
                                                         && ('value' in m || 'active' in m))"""
-SET_JS = f"""([cls, attr, value]) => {{ const m = ({FIND_JS})(cls); m[attr] = value; }}"""
-GET_JS = f"""([cls, attr]) => {{ const m = ({FIND_JS})(cls); return m == null ? null : m[attr]; }}"""
+# a widget's Bokeh model property, or for a sidebar slider (a slider group's, dashboards.slider_group) what its
+# page element sends: the message {key, value}, whatever the value
+SET_JS = ("([cls, attr, value]) => { const m = (" + FIND_JS + ")(cls); if (m != null) { m[attr] = value; return; } "
+          + CONTROL_FN + " control(cls).set(value); }")
+GET_JS = ("([cls, attr]) => { const m = (" + FIND_JS + ")(cls); if (m != null) { return m[attr]; } "
+          + CONTROL_FN + " return control(cls).get(); }")
 MESSAGE_JS = """() => {
   const m = [...Bokeh.documents[0].all_models].find(m => m.css_classes && m.css_classes.includes('rv-input-message'));
   return m == null ? null : (m.visible ? String(m.object == null ? m.text : m.object) : '');

@@ -14,6 +14,7 @@ import urllib.parse
 from pathlib import Path
 
 import pytest
+from browser_pages import CONTROLS_READY_JS, VALUE_JS, drag_slider
 
 from dashboards.testing import wait_for
 
@@ -26,16 +27,10 @@ SOURCE_JS = """(name) => {
   return s == null ? null : {k: Array.from(s.data.k, x => Number.isFinite(x) ? x : null),
                              dt: Array.from(s.data.dt)};
 }"""
-SLIDER_JS = """(cls) => {
-  const m = [...Bokeh.documents[0].all_models].find(m => m.css_classes && m.css_classes.includes(cls) && 'value' in m);
-  return m == null ? null : m.value;
-}"""
 MODEL_JS = """(cls) => {
   const m = [...Bokeh.documents[0].all_models].find(m => m.css_classes && m.css_classes.includes(cls));
   return m == null ? null : {visible: m.visible, text: m.object == null ? (m.text == null ? null : String(m.text)) : String(m.object)};
 }"""
-READY_JS = ("() => window.Bokeh && Bokeh.documents.length > 0 && "
-            "[...Bokeh.documents[0].all_models].some(m => m.css_classes && m.css_classes.includes('rv-w-cg_height'))")
 
 
 class Page:
@@ -47,14 +42,14 @@ class Page:
         self.page.on("request", lambda r: self.requests.append(r.url))
         self.page.on("pageerror", lambda e: self.errors.append(str(e)))
         self.page.goto(f"{base}/app{query}")
-        self.page.wait_for_function(READY_JS, timeout=60000)
+        self.page.wait_for_function(CONTROLS_READY_JS, timeout=60000)
         self.page.wait_for_timeout(800)
 
     def close(self):
         self.context.close()
 
     def slider(self, key):
-        return self.page.evaluate(SLIDER_JS, f"rv-w-{key}")
+        return self.page.evaluate(VALUE_JS, f"rv-w-{key}")
 
     def model(self, cls):
         return self.page.evaluate(MODEL_JS, cls)
@@ -107,17 +102,10 @@ def test_moving_a_slider_changes_the_address_without_a_reload(open_page):
     p = open_page()
     p.wait(lambda: "cg_height" in p.query(), "the state never reached the address")
     p.page.evaluate("() => { window.__not_reloaded = true; }")
-    handle = p.page.locator(".rv-w-cg_height .noUi-handle").first
-    handle.scroll_into_view_if_needed()
-    box = handle.bounding_box()
-    x, y = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
-    p.page.mouse.move(x, y)
-    p.page.mouse.down()
-    p.page.mouse.move(x + 40, y, steps=6)
-    p.page.mouse.up()
+    drag_slider(p.page, "rv-w-cg_height", 40)
     p.wait(lambda: p.slider("cg_height") != pytest.approx(1.083), "the slider did not move")
-    value = p.slider("cg_height")
-    p.wait(lambda: float(p.query()["cg_height"][0]) == pytest.approx(value, abs=1e-9),
+    # (the drag's last values may still be arriving: the address follows the value the slider holds)
+    p.wait(lambda: float(p.query()["cg_height"][0]) == pytest.approx(p.slider("cg_height"), abs=1e-9),
            "the address did not follow the slider")
     assert p.page.evaluate("() => window.__not_reloaded === true")
 

@@ -6,6 +6,7 @@ from __future__ import annotations
 import time
 
 import pytest
+from browser_pages import READY_JS, SET_JS, drag_slider
 
 from dashboards.testing import wait_for
 
@@ -21,15 +22,9 @@ CURVE_JS = """(name) => {
   const s = Bokeh.documents[0].get_model_by_name(name);
   return s == null ? null : Array.from(s.data.k, x => Number.isFinite(x) ? x : null);
 }"""
-SLIDER_JS = """(cls) => {
-  const m = [...Bokeh.documents[0].all_models].find(m => m.css_classes && m.css_classes.includes(cls) && 'value' in m);
-  return m == null ? null : m.value;
-}"""
 # the engine view's spinner (Panel's LoadingSpinner: an HTML model with the classes "loader" and "spin"), shown or not
 SPINNER_JS = """() => [...Bokeh.documents[0].all_models].some(m => m.css_classes && m.visible &&
   m.css_classes.includes('loader') && m.css_classes.includes('spin'))"""
-READY_JS = ("() => window.Bokeh && Bokeh.documents.length > 0 && "
-            "Bokeh.documents[0].get_model_by_name('obstacle_vy0:current') != null")
 
 
 @pytest.fixture
@@ -54,20 +49,7 @@ def _wait(cond, message, timeout=20.0):
 
 
 def _drag(page, css, dx):
-    before = page.evaluate(SLIDER_JS, css)
-    for _ in range(3):
-        handle = page.locator(f".{css} .noUi-handle").first
-        handle.scroll_into_view_if_needed()
-        box = handle.bounding_box()
-        x, y = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
-        page.mouse.move(x, y)
-        page.mouse.down()
-        page.mouse.move(x + dx, y, steps=6)
-        page.mouse.up()
-        page.wait_for_timeout(300)
-        if page.evaluate(SLIDER_JS, css) != before:
-            return before
-    raise AssertionError(f"slider {css} did not move")
+    return drag_slider(page, css, dx)[0]
 
 
 def _external(page):
@@ -111,12 +93,6 @@ def test_engine_check_runs_in_the_background(page):
     assert page.locator("[data-status=done]").count() > 0
     assert not page.evaluate(SPINNER_JS)
     assert _external(page) == [] and page.errors == []
-
-
-SET_JS = """([cls, v]) => {
-  const m = [...Bokeh.documents[0].all_models].find(m => m.css_classes && m.css_classes.includes(cls) && 'value' in m);
-  m.value = v;
-}"""
 
 
 def _ms(page):

@@ -79,7 +79,7 @@ def test_the_glossary_is_reached_before_the_tabs_and_opens_from_the_keyboard(pag
 
 
 def test_arrow_keys_step_about_one_percent_and_the_value_is_announced_unrounded(page):
-    handle = page.locator(".rv-w-track .noUi-handle").first
+    handle = page.locator(".rv-w-track input[type=range]").first
     assert handle.get_attribute("aria-valuetext") == "1.9951 m"
     handle.focus()
     page.keyboard.press("ArrowRight")

@@ -1,5 +1,6 @@
 """Sliders with a typed value and keyboard steps of about 1 % of their range (rollover.parameters,
-dashboards.controls.value_box, dashboards.accessibility.slider_keys)."""
+dashboards.slider_group, dashboards.accessibility.slider_keys). A typed value reaches the server as the
+page's message ``{key, value}`` (:meth:`dashboards.slider_group.SliderGroup.receive`)."""
 from __future__ import annotations
 
 import pytest
@@ -21,39 +22,54 @@ def test_one_key_step_is_about_one_percent_of_the_slider(p):
     assert names[f"rv-w-{p.name}-box"].startswith(p.display_label)
 
 
-def test_every_slider_has_a_box_that_follows_it_both_ways(dash):
+def test_every_slider_is_shown_by_a_group_that_follows_it_both_ways(dash):
+    groups = dash.slider_groups
+    assert set(groups) == set(C.SLIDERS)
     for key in C.SLIDERS:
-        slider, box = dash.widgets[key], dash.widgets[f"{key}_box"]
-        assert box.value == pytest.approx(slider.value)
-    dash.widgets["track_box"].value = 2.1234
+        assert groups[key].values[key] == pytest.approx(dash.widgets[key].value)
+        item = next(i for i in groups[key].items if i["key"] == key)
+        assert item["label"] == dash.widgets[key].name and item["key_step"] == C.declaration_of(key).keyboard_step
+    groups["track"].receive("track", 2.1234)
     assert dash.coach.track == pytest.approx(2.1234) and dash.widgets["track"].value == pytest.approx(2.1234)
+    assert groups["track"].values["track"] == pytest.approx(2.1234)
     dash.coach.cg_height = 1.2
-    assert dash.widgets["cg_height_box"].value == pytest.approx(1.2)
+    assert groups["cg_height"].values["cg_height"] == pytest.approx(1.2)
 
 
 def test_vy0_is_typed_in_kmh(dash):
-    dash.widgets["lateral_speed_box"]._process_events({"value": 36.0})
+    dash.slider_groups["lateral_speed"].receive("lateral_speed", 36.0)
     assert dash.scenario.lateral_speed == pytest.approx(10.0)  # 36 km/h = 10 m/s
     assert dash.input_guard.message == ""
 
 
 @pytest.mark.parametrize("key, value, words", [("mass", 99999.0, "[500, 60000] kg (got 99999 kg)"),
                                                ("lateral_speed", 75.0, "km/h (got 75 km/h)"),
-                                               ("track", float("nan"), "finite number in m")])
-def test_a_typed_value_outside_the_range_is_refused_in_its_unit(dash, key, value, words):
+                                               ("track", float("nan"), "finite number in m"),
+                                               ("mass", "", "must be a number in kg (got '')"),
+                                               ("mass", None, "must be a number in kg (got None)")])
+def test_a_typed_value_outside_the_range_is_refused_in_its_unit_and_snaps_back(dash, key, value, words):
     owner = dash.scenario if key == "lateral_speed" else dash.coach
-    held = getattr(owner, key)
-    dash.widgets[f"{key}_box"]._process_events({"value": value})
+    group = dash.slider_groups[key]
+    held, shown, revision = getattr(owner, key), group.values[key], group.revision
+    group.receive(key, value)
     assert words in dash.input_guard.message
     assert getattr(owner, key) == held
-    dash.widgets[f"{key}_box"]._process_events({"value_throttled": value})  # the box's second event: still refused
-    assert words in dash.input_guard.message
+    # the answer: the held value again, with a new revision (the page's box and slider snap back)
+    assert group.values[key] == shown and group.revision == revision + 1
 
 
 def test_a_typed_value_beyond_the_slider_inside_the_range_is_taken(dash):
     """The slider spans the teaching range (1000–30000 kg); a typed value up to the physical range counts."""
-    dash.widgets["mass_box"]._process_events({"value": 45000.0})
+    dash.slider_groups["mass"].receive("mass", 45000.0)
     assert dash.coach.mass == 45000.0 and dash.input_guard.message == ""
+
+
+def test_a_message_for_no_slider_changes_nothing_and_is_answered(dash):
+    group = dash.slider_groups["mass"]
+    before, revision = dict(group.values), group.revision
+    group._handle_msg({"key": "no_such_slider", "value": 1.0})
+    group._handle_msg(["not", "a", "message"])
+    assert group.values == before and group.revision == revision + 1 and dash.coach.mass == before["mass"]
 
 
 @pytest.mark.parametrize("key, value, words", [
