@@ -101,32 +101,37 @@ def controls(dash, root):
             elif boxed and f"rv-w-{boxed}" in by_class:
                 label = by_class[f"rv-w-{boxed}"].name
         out.append((label or control_name(w), w))
-    return out + grouped_sliders(root)
+    return out + card_controls(root)
 
 
-class GroupedSlider:
-    """A slider of a :class:`~dashboards.slider_group.SliderGroup`: the page sends its value as a message
-    ``{key, value}`` (:meth:`~dashboards.slider_group.SliderGroup.receive`), not as a widget's property."""
+class CardControl:
+    """A control of a :class:`~dashboards.control_card.ControlCard`: the page sends its value as a message
+    ``{key, value}`` (:meth:`~dashboards.control_card.ControlCard.receive`), not as a widget's property."""
 
-    def __init__(self, group, key):
-        self.group, self.key = group, key
-        self.name = next(i["label"] for i in group.items if i["key"] == key)
+    def __init__(self, card, key):
+        self.card, self.key = card, key
+        item = next(i for i in card.items if i["key"] == key)
+        self.name, self.kind = item["label"], item["kind"]
         self.css_classes = [f"rv-w-{key}"]
 
     @property
     def value(self):
-        return self.group.values[self.key]
+        return self.card.values[self.key]
+
+    @property
+    def options(self):
+        return next(i for i in self.card.items if i["key"] == self.key).get("options")
 
     def page_values(self, doc):
-        """The value the page's element holds for this slider (one per model in ``doc``)."""
-        return [m.data.values.get(self.key) for _, (m, _) in self.group._models.items() if m.document is doc]
+        """The value the page's element holds for this control (one per model in ``doc``)."""
+        return [m.data.values.get(self.key) for _, (m, _) in self.card._models.items() if m.document is doc]
 
 
-def grouped_sliders(root):
-    """``[(label, GroupedSlider)]`` of every slider group of ``root``."""
-    from dashboards.slider_group import SliderGroup
+def card_controls(root):
+    """``[(label, CardControl)]`` of every control card of ``root``."""
+    from dashboards.control_card import ControlCard
 
-    return [(s.name, s) for g in root.select(SliderGroup) for s in (GroupedSlider(g, k) for k in g.keys)]
+    return [(c.name, c) for card in root.select(ControlCard) for c in (CardControl(card, k) for k in card.keys)]
 
 
 def client_property(widget):
@@ -145,7 +150,8 @@ def _applies(desc, value, widget, pname):
     whole = isinstance(current, int) and not isinstance(current, bool)
     if desc.startswith("1.5"):
         return whole
-    choice = isinstance(widget, (pn.widgets.Select, pn.widgets.MultiChoice, pn.widgets.RadioButtonGroup))
+    choice = (isinstance(widget, (pn.widgets.Select, pn.widgets.MultiChoice, pn.widgets.RadioButtonGroup))
+              or getattr(widget, "kind", None) == "choice")
     if desc == "an unknown option":
         return choice
     if desc == "a list of unknown names":
@@ -197,8 +203,8 @@ def try_value(dash, doc, label, widget, prop, pname, value):
     from dashboards import panel_compat as compat
 
     dash.input_guard._set("")
-    if isinstance(widget, GroupedSlider):
-        return _try_grouped(dash, doc, label, widget, value)
+    if isinstance(widget, CardControl):
+        return _try_card_control(dash, doc, label, widget, value)
     held = getattr(widget, pname)
     models = [m for m in _models(widget) if m.document is doc]  # a hidden tab's models are not on the page
     valid_for_bokeh = all(m.lookup(prop).property.is_valid(value) for m in models if prop in m.properties())
@@ -245,9 +251,9 @@ def _outcome(dash, label, moved, back):
     return ("clear" if names_it and not moved and back else "unclear"), message
 
 
-def _try_grouped(dash, doc, label, slider, value):
-    """:func:`try_value` for a slider of a slider group: the page's message, then the held value shown again."""
-    held = slider.value
+def _try_card_control(dash, doc, label, control, value):
+    """:func:`try_value` for a control of a control card: the page's message, then the held value shown again."""
+    held = control.value
     handler, err = _Records(), io.StringIO()
     loggers = [logging.getLogger(n) for n in ("", "panel", "bokeh", "param", "dashboards")]
     saved = [(lg, lg.handlers[:], lg.propagate) for lg in loggers]
@@ -257,7 +263,7 @@ def _try_grouped(dash, doc, label, slider, value):
     raised = None
     try:
         with contextlib.redirect_stderr(err):
-            slider.group.receive(slider.key, value)
+            control.card.receive(control.key, value)
     except Exception as exc:  # noqa: BLE001 - what the census counts
         raised = exc
     finally:
@@ -266,8 +272,8 @@ def _try_grouped(dash, doc, label, slider, value):
             lg.propagate = propagate
     if raised is not None or "Traceback" in err.getvalue() or any(r.exc_info for r in handler.records):
         return "traceback", f"{type(raised).__name__ if raised else 'logged'}: {raised or err.getvalue()[-200:]}"
-    moved = not _same(slider.value, held)
-    back = all(_same(v, slider.value) for v in slider.page_values(doc))
+    moved = not _same(control.value, held)
+    back = all(_same(v, control.value) for v in control.page_values(doc))
     return _outcome(dash, label, moved, back)
 
 
@@ -282,7 +288,7 @@ def census():
     for tab in range(len(dash.tabs)):
         dash.tabs.active = tab
         for label, widget in found:
-            shown = widget.page_values(doc) if isinstance(widget, GroupedSlider) else [
+            shown = widget.page_values(doc) if isinstance(widget, CardControl) else [
                 m for m in _models(widget) if m.document is doc]
             if id(widget) in results or not shown:
                 continue
@@ -300,7 +306,8 @@ def _try_control(dash, doc, label, widget):
     import panel as pn
 
     kind = type(widget).__name__
-    if isinstance(widget, GroupedSlider):
+    if isinstance(widget, CardControl):
+        kind = f"{type(widget).__name__} ({widget.kind})"
         prop, pname = "message", "value"
     else:
         prop, pname = client_property(widget)

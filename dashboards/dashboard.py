@@ -135,7 +135,7 @@ class RolloverDashboard(pn.viewable.Viewer):
             self.families[key].build()
         self.validity = ValidityView(scenario=s)
         self.speed_table = SpeedTableView(scenario=s)
-        self.control_notes = ControlNotes(scenario=s, in_groups=C.SLIDERS)
+        self.control_notes = ControlNotes(scenario=s, in_cards=[k for k in CONTROL_NOTES if k != "preset"])
         self.paper_view = PaperCheckView(scenario=s)
         self.equations = EquationsView()
         self.vehicle = VehicleCard(pn.widgets.Select.from_param(self.param.preset, css_classes=["rv-w-preset"],
@@ -183,7 +183,7 @@ class RolloverDashboard(pn.viewable.Viewer):
                 guard.add(w[spec.name], {"value": check, "value_throttled": check})
         w["log_x"] = pn.widgets.Checkbox.from_param(self.param.log_x, css_classes=["rv-w-log_x"])
         guard.add(v.preset, {"value": C.option_check(self.param.preset.label, lambda: v.preset.labels)})
-        guard.add(w["log_x"])
+        guard.add(w["log_x"], C.widget_checks(w["log_x"]))
         choice = self.compare_view.choice
         guard.add(choice, {"value": C.choices_check("Vehicles to compare", lambda: choice.options, CV.MAX_VEHICLES)})
         motion = next((f for f in self.families.values() if f.family.key == "motion"), None)
@@ -236,8 +236,8 @@ class RolloverDashboard(pn.viewable.Viewer):
         self.input_guard.add(tabs, {"active": C.index_check("Tab", lambda: len(tabs.objects))})
         self.report_button = self._report_button()
         side = L.sidebar(self.widgets, self.control_notes, self.vehicle)
-        #: Slider key -> the :class:`~dashboards.slider_group.SliderGroup` that shows it on the page.
-        self.slider_groups = {k: g for g in self.control_notes.groups for k in g.keys}
+        #: Control key -> the :class:`~dashboards.control_card.ControlCard` that shows it on the page.
+        self.control_cards = {k: card for card in self.control_notes.cards for k in card.keys}
         return L.page(L.header(self.report_button), tabs, [self.speed_table.table, self.speed_table.standards,
                                                          self.engine_view],
                       side, [self.input_message, self.validity.alert, self.url_check])

@@ -118,7 +118,7 @@ class VerdictView(ScenarioView):
 
 SWEEP_JS = """
 const button = cb_obj.origin != null ? cb_obj.origin : cb_obj;  // (an event's model)
-// the V_y0 slider: a slider group's control (dashboards.slider_group) or a Bokeh slider model
+// the V_y0 slider: a control card's control (dashboards.control_card) or a Bokeh slider model
 const key = SLIDER_CLASS.replace(/^rv-w-/, "");
 const shown = ((window.__rollover_controls || {})[key] || []).filter((c) => c.el.isConnected);
 const model = [...button.document.all_models].find(

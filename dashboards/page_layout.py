@@ -2,17 +2,15 @@
 messages that join the page only when first shown. Layout only: no state, no updates."""
 from __future__ import annotations
 
-import html
-
 import panel as pn
 
 from rollover.parameters import PARAMETERS
 
 from . import controls as C
 from .accessibility import LAYOUT_CSS, WRAP_CSS
-from .dashboard_common import CSS
+from .dashboard_common import CONTROL_NOTES, CSS
 from .glossary_view import AboutView
-from .slider_group import SliderGroup
+from .control_card import ControlCard
 
 __all__ = ["placed_when_shown", "sidebar", "header", "first_screen", "page"]
 
@@ -48,51 +46,26 @@ def placed_when_shown(container, after, *panes):
         pane.param.watch(on_visible, "visible")
 
 
-def _label(text):
-    return pn.pane.HTML(f"<b>{html.escape(text)}</b>", margin=(0, 10))
-
-
 def sidebar(widgets, control_notes, vehicle):
-    """The sidebar: the Vehicle card (a :class:`~dashboards.vehicle_card.VehicleCard`), then one card per
-    group of :func:`dashboards.controls.sidebar_cards`. A card's consecutive sliders are one
-    :class:`~dashboards.slider_group.SliderGroup` (each with its typed value and its note), drawn from the
-    Panel sliders ``widgets[key]`` that hold the values; a choice has its label and its note
-    (``control_notes.notes``) as panes of their own."""
+    """The sidebar: the Vehicle card (a :class:`~dashboards.vehicle_card.VehicleCard`), then one
+    :class:`~dashboards.control_card.ControlCard` per group of :func:`dashboards.controls.sidebar_cards`
+    (each slider with its typed value and its note, each choice with its note), drawn from the Panel
+    widgets ``widgets[key]`` that hold the values; ``control_notes`` gives the notes."""
     notes = control_notes.notes
     files = vehicle.files_row()
     card = pn.Card(vehicle.preset, notes["preset"], vehicle.reset, files, vehicle.notes_pane, title="Vehicle", **_CARD)
     placed_when_shown(card, files, vehicle.message)
     cards = [card]
     for title, specs in C.sidebar_cards(PARAMETERS).items():
-        items, inputs, run = [], [], {}  # number boxes (Δt min/max) share one row; run: consecutive sliders
-
-        def end_run():
-            if run:
-                group = SliderGroup(dict(run), {k: C.declaration_of(k).keyboard_step for k in run},
-                                    css_classes=["rv-slider-card"])
-                control_notes.groups.append(group)
-                items.append(group)
-                run.clear()
-
+        controls = []
         for spec in specs:
-            if spec.control == "slider":
-                run[spec.name] = widgets[spec.name]
-                continue
-            end_run()
-            if spec.control == "number":
-                inputs.append(widgets[spec.name])
-                continue
-            if spec.control == "choice":
-                items.append(_label(spec.label))
-            items.append(widgets[spec.name])
             note = _NOTE_OF.get(spec.name, spec.name)
-            if note in notes:
-                items.append(notes[note])
-        end_run()
-        if inputs:
-            items.append(pn.Row(*inputs))
-        items += [widgets[key] for key in _CARD_EXTRAS.get(title, ())]
-        cards.append(pn.Card(*items, title=title, **_CARD))
+            note = note if note in CONTROL_NOTES else None
+            step = spec.keyboard_step if spec.control == "slider" else None
+            controls.append((spec.name, spec.control, widgets[spec.name], step, note))
+        controls += [(key, "check", widgets[key], None, None) for key in _CARD_EXTRAS.get(title, ())]
+        cards.append(ControlCard(title, controls, css_classes=["rv-control-card"]))
+    control_notes.cards = cards[1:]
     return pn.Column(*cards, width=340, scroll=True, css_classes=["rv-sidebar"], margin=(0, 8, 0, 0))
 
 

@@ -255,17 +255,16 @@ class ValidityView(pn.viewable.Viewer):
 
 class ControlNotes(pn.viewable.Viewer):
     """The sidebar's notes under the controls (:func:`rollover.notes.control_notes`, the preset's provenance):
-    ``texts[control key]`` the HTML of each; ``notes[key]`` an HTML pane for a note shown on its own (under a
-    choice or the preset), and each :class:`~dashboards.slider_group.SliderGroup` in ``groups`` shows its
-    sliders' notes."""
+    ``texts[note key]`` the HTML of each; ``notes[key]`` an HTML pane for a note shown on its own (the
+    preset's), and each :class:`~dashboards.control_card.ControlCard` in ``cards`` shows its controls' notes."""
 
     scenario = param.ClassSelector(class_=Scenario, doc="The scenario described.")
-    texts = param.Dict(default={}, doc="Control key -> its note (HTML; empty for none).")
+    texts = param.Dict(default={}, doc="Note key -> its note (HTML; empty for none).")
 
-    def __init__(self, in_groups=(), **params):
+    def __init__(self, in_cards=(), **params):
         super().__init__(**params)
-        self.notes = {k: _html(f"rv-note-{k}", margin=(0, 10)) for k in CONTROL_NOTES if k not in in_groups}
-        self.groups = []
+        self.notes = {k: _html(f"rv-note-{k}", margin=(0, 10)) for k in CONTROL_NOTES if k not in in_cards}
+        self.cards = []
 
     def update(self):
         """(Nothing to plot: the notes are text.)"""
@@ -279,10 +278,10 @@ class ControlNotes(pn.viewable.Viewer):
         for key, pane in self.notes.items():
             if pane.object != texts[key]:
                 pane.object = texts[key]
-        for group in self.groups:
-            shown = {k: texts[k] for k in group.keys if k in texts}
-            if shown != group.notes:
-                group.notes = shown
+        for card in self.cards:
+            shown = {k: texts[k] for k in card.note_keys}
+            if shown != card.notes:
+                card.notes = shown
 
     def __panel__(self):
         return pn.Column(*self.notes.values(), sizing_mode="stretch_width")

@@ -28,15 +28,15 @@ def axe_violations(page, axe_path, selector=None):
     return page.evaluate(_AXE_RUN_JS, selector)
 
 #: The served dashboard is ready for a person: the first plot's data, the accessibility script and the sidebar's
-#: sliders (the slider groups' page elements, ``dashboards.slider_group``) are in the page.
+#: controls (the control cards' page elements, ``dashboards.control_card``) are in the page.
 CONTROLS_READY_JS = ("() => window.Bokeh && Bokeh.documents.length > 0 && window.__rollover_controls != null && "
                      "['mass', 'lateral_speed', 'k1', 'roll_stiffness'].every(k => (window.__rollover_controls[k] || [])"
                      ".some(c => c.el.isConnected))")
 READY_JS = ("() => (" + CONTROLS_READY_JS + ")() && "
             "Bokeh.documents[0].get_model_by_name('obstacle_vy0:current') != null && window.__rollover_a11y != null")
 #: JavaScript defining ``control(cls)``: the control of CSS class ``cls`` as {get(), set(v)}: a Bokeh widget
-#: model, a sidebar slider of a slider group (``rv-w-KEY``: its value as the page holds it; set: as the
-#: slider would send it) or its typed-value box (``rv-w-KEY-box``: the number the box shows).
+#: model, a control of a sidebar card (``rv-w-KEY``: its value as the page holds it; set: as the control
+#: would send it) or a slider's typed-value box (``rv-w-KEY-box``: the number the box shows).
 CONTROL_FN = """const control = (cls) => {
   const m = [...Bokeh.documents[0].all_models].find(x => x.css_classes && x.css_classes.includes(cls) && 'value' in x);
   if (m != null) { return {get: () => m.value, set: (v) => { m.value = v; }}; }
@@ -55,7 +55,7 @@ SET_JS = "([cls, value]) => { " + CONTROL_FN + " control(cls).set(value); }"
 
 def drag_slider(page, cls, dx, tries=3):
     """Drag the slider of CSS class ``cls`` by ``dx`` pixels with the mouse (a real drag, several moves),
-    from where its thumb is: a sidebar slider (a native range input of a slider group) or a Bokeh slider's
+    from where its thumb is: a sidebar slider (a native range input of a control card) or a Bokeh slider's
     handle. Tries again if the thumb was missed; returns (value before, value after)."""
     before = page.evaluate(VALUE_JS, cls)
     for _ in range(tries):

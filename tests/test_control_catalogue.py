@@ -15,8 +15,9 @@ def test_every_control_refuses_every_bad_value_clearly():
                               f"{c['message'][:120]}" for c in bad[:25])
     kinds = {r["widget"] for r in rows if r["tried"]}
     # the walk reached the sidebar, the tabs, Compare, Uncertainty, the motion player and the upload
-    assert {"FloatSlider", "FloatInput", "RadioButtonGroup", "Checkbox", "Select", "MultiChoice", "IntInput",
-            "RangeSlider", "Player", "FileInput", "Tabs", "GroupedSlider"} <= kinds, kinds
-    grouped = {r["control"] for r in rows if r["widget"] == "GroupedSlider" and r["tried"]}
-    assert len(grouped) == 15, grouped  # every sidebar slider, reached through its slider group
-    assert len(cases) > 390  # (a sidebar slider and its typed value are one page element, one path)
+    assert {"FloatSlider", "Select", "MultiChoice", "IntInput", "RangeSlider", "Player", "FileInput", "Tabs",
+            "CardControl (slider)", "CardControl (choice)", "CardControl (number)", "CardControl (check)"} <= kinds, kinds
+    # every control of the sidebar's cards, reached through its card's page element
+    on_cards = {r["control"] for r in rows if r["widget"].startswith("CardControl") and r["tried"]}
+    assert len(on_cards) == 15 + 2 + 2 + 1, on_cards  # sliders, choices, Δt boxes, the log-axis checkbox
+    assert len(cases) > 390  # (a sidebar slider and its typed value are one control of its card, one path)

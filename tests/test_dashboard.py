@@ -161,7 +161,7 @@ def test_k1_slider_drives_the_table_with_the_default_settings(dash):
     assert table_kmh(dash, "CVS_k1") == pytest.approx(3.6 * cvs_k1(0.9), abs=0.005)  # eq (29) by hand: 18.63 km/h
     assert dash.speed_table.table.object != html_before and "CVS at k1 = 0.9" in dash.speed_table.table.object
     assert same(k_of(dash, "obstacle_vy0"), before)  # measured I_xx: the curves keep it ...
-    assert "CVS at k₁" in dash.slider_groups["k1"].notes["k1"]  # ... and the page says what k1 does
+    assert "CVS at k₁" in dash.control_cards["k1"].notes["k1"]  # ... and the page says what k1 does
 
 
 def test_k1_slider_acts_on_the_curves_when_inertia_comes_from_k1(dash):
@@ -173,7 +173,7 @@ def test_k1_slider_acts_on_the_curves_when_inertia_comes_from_k1(dash):
     s.coach.param.update(k1=0.9, inertia_source="k1")
     assert same(k_of(dash, "obstacle_vy0"), s.obstacle_curve().value)
     assert not same(k_of(dash, "obstacle_vy0"), before)
-    assert "Mass cancels" in dash.slider_groups["mass"].notes["mass"]
+    assert "Mass cancels" in dash.control_cards["mass"].notes["mass"]
     cvs = next(r for r in s.critical_speed_table() if r["key"] == "CVS")["speed_km_h"]
     assert table_kmh(dash, "CVS") == pytest.approx(cvs, abs=0.005)
     # with I_xx from k1 the mass cancels: the curves stay put

@@ -30,8 +30,8 @@ def model(widget):
 
 
 def group_model(dash, key):
-    """The slider group showing slider ``key`` and the data model of its page element."""
-    group = dash.slider_groups[key]
+    """The control card showing control ``key`` and the data model of its page element."""
+    group = dash.control_cards[key]
     (m, _), = group._models.values()
     return group, m.data
 
@@ -77,11 +77,14 @@ def test_every_number_control_refuses_in_its_unit(dash, key, value, expected):
                                          ("variant", "0"), ("variant", True)])
 def test_option_index_that_does_not_exist(dash, key, active):
     w = dash.widgets[key]
+    card, data = group_model(dash, key)
     before = w.value
-    w._process_events({"active": active})  # no IndexError, and -1 does not pick the last option
+    card.receive(key, active)  # no IndexError, and -1 does not pick the last option
     assert "no option number" in message(dash)
     assert w.value == before
-    assert model(w).active == w.values.index(before)  # the page is sent the held choice
+    assert data.values[key] == w.values.index(before)  # the page is sent the held choice
+    w._process_events({"active": active})  # the widget's own client path (a notebook cell shows it) refuses it too
+    assert "no option number" in message(dash) and w.value == before
 
 
 def test_unknown_preset_and_tab(dash):
@@ -100,23 +103,23 @@ def test_next_valid_move_works_after_a_refusal(dash):
 
 @pytest.mark.parametrize("value", [None, "abc", [1, 2]])
 def test_document_patch_bokeh_refuses_gives_a_message(dash, value, caplog):
-    """What a modified page can send as a PATCH-DOC: Bokeh's validation of a number box's value refuses it."""
-    w = dash.widgets["duration_min"]
-    m = model(w)
+    """What a modified page can send as a PATCH-DOC: Bokeh's validation of the tab bar's index refuses it."""
+    tabs = dash.tabs
+    m = model(tabs)
     sent = []
     dash.doc.on_change(lambda e: sent.append((getattr(e, "model", None), getattr(e, "attr", None),
                                               getattr(e, "new", None))))
     with caplog.at_level(logging.WARNING):
-        dash.doc.apply_json_patch({"events": [{"kind": "ModelChanged", "model": {"id": m.id}, "attr": "value",
+        dash.doc.apply_json_patch({"events": [{"kind": "ModelChanged", "model": {"id": m.id}, "attr": "active",
                                                "new": value}]})
-    assert "Δt min must be a number in s" in message(dash)
-    assert (m, "value", w.value) in sent  # the page's box is told the held value again
+    assert "Tab: no option number" in message(dash)
+    assert (m, "active", tabs.active) in sent  # the page's tab bar is told the held tab again
     assert not any(r.exc_info for r in caplog.records)  # a one-line warning, no traceback
 
 
 @pytest.mark.parametrize("value", [None, "abc", [1, 2], 500.0])
-def test_a_patch_of_a_slider_groups_values_goes_through_the_checks(dash, value, caplog):
-    """A modified page may patch the slider group's ``values`` instead of sending a message: the same
+def test_a_patch_of_a_control_cards_values_goes_through_the_checks(dash, value, caplog):
+    """A modified page may patch a control card's ``values`` instead of sending a message: the same
     check and message, the held value sent back, no traceback."""
     group, data = group_model(dash, "lateral_speed")
     held_ms, held = dash.scenario.lateral_speed, dict(group.values)
@@ -161,16 +164,16 @@ def test_an_unknown_patch_event_kind_and_a_deeply_nested_value_are_refused_quiet
 
     A websocket message nested deeper than Python's JSON decoder takes fails in Bokeh's protocol layer,
     before the document sees it; that is Bokeh's to answer (it closes the connection)."""
-    slider = model(dash.widgets["duration_max"])
+    select = model(dash.widgets["preset"])
     deep = 0.0
     for _ in range(50_000):
         deep = [deep]
-    held = slider.value
+    held = select.value
     with caplog.at_level(logging.WARNING):
         dash.doc.apply_json_patch({"events": [{"kind": "Bogus"}]})
-        dash.doc.apply_json_patch({"events": [{"kind": "ModelChanged", "model": {"id": slider.id}, "attr": "value",
+        dash.doc.apply_json_patch({"events": [{"kind": "ModelChanged", "model": {"id": select.id}, "attr": "value",
                                                "new": deep}]})
-    assert slider.value == held
+    assert select.value == held
     assert sum("refused a client patch" in r.getMessage() for r in caplog.records) == 2
 
 

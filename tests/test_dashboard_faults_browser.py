@@ -19,7 +19,7 @@ pytestmark = pytest.mark.browser
 
 FIND_JS = """(cls) => [...Bokeh.documents[0].all_models].find(m => m.css_classes && m.css_classes.includes(cls)
                                                         && ('value' in m || 'active' in m))"""
-# a widget's Bokeh model property, or for a sidebar slider (a slider group's, dashboards.slider_group) what its
+# a widget's Bokeh model property, or for a control of a sidebar card (dashboards.control_card) what its
 # page element sends: the message {key, value}, whatever the value
 SET_JS = ("([cls, attr, value]) => { const m = (" + FIND_JS + ")(cls); if (m != null) { m[attr] = value; return; } "
           + CONTROL_FN + " control(cls).set(value); }")

@@ -95,7 +95,7 @@ def test_sweep_button_steps_the_vy0_slider_in_the_page():
     assert sweep.button.js_event_callbacks["button_click"] == [sweep.callback]
     code = sweep.callback.code
     assert "'rv-w-lateral_speed'" in code and "slider.set(" in code and "slider.end" in code
-    assert "__rollover_controls" in code  # the slider group's control (dashboards.slider_group)
+    assert "__rollover_controls" in code  # a control card's control (dashboards.control_card)
     assert "clearInterval" in code and ", 67);" in code and "* 0.5" in code  # 15 steps of 0.5 km/h per second
 
 

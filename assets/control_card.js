@@ -1,0 +1,213 @@
+// A sidebar card of the dashboard's controls drawn by the browser's own inputs
+// (dashboards.control_card.ControlCard): a <details> card with its title; per slider a label with its
+// value, an <input type=range>, a box to type the value and a note; per choice its buttons; number
+// boxes side by side; checkboxes. A change is sent to the server as a message {key, value}; the server
+// checks it and answers with the held values and a new revision (a refused value snaps back).
+// A slider's arrow keys move one declared step (about 1 % of the range), PageUp/PageDown ten, Home/End
+// to the ends, and it announces its value unrounded, with the unit.
+function format(item, value) {
+  const v = Number(value)
+  if (!Number.isFinite(v)) { return String(value) }
+  return v.toLocaleString("en-US", {minimumFractionDigits: item.decimals, maximumFractionDigits: item.decimals,
+                                    useGrouping: item.grouping})
+}
+
+function spoken(item, value) {
+  const v = Number(Number(value).toPrecision(6))
+  return item.unit && item.unit !== "-" ? `${v} ${item.unit}` : `${v}`
+}
+
+function element(tag, cls, text) {
+  const el = document.createElement(tag)
+  if (cls) { el.className = cls }
+  if (text != null) { el.textContent = text }
+  return el
+}
+
+export function render({ model, el }) {
+  const card = element("details", "rv-card")
+  card.open = true
+  const summary = element("summary", "rv-card-title", model.title)
+  const body = element("div", "rv-card-body")
+  card.append(summary, body)
+  const rows = {}
+  const uid = Math.random().toString(36).slice(2, 9)
+  const registry = window.__rollover_controls || (window.__rollover_controls = {})
+
+  // One message in flight: a value sent while the server has not answered (model.revision) waits, and
+  // only the latest per control is sent, so a fast drag or the sweep never builds a backlog on a slow server.
+  const queued = new Map()
+  let in_flight = null
+  function send(key, value) {
+    if (in_flight != null) { queued.delete(key); queued.set(key, value); return }
+    in_flight = setTimeout(answered, 2000)  // (a lost answer does not block the controls)
+    model.send_msg({key: key, value: value})
+  }
+  function answered() {
+    if (in_flight != null) { clearTimeout(in_flight); in_flight = null }
+    const next = queued.entries().next()
+    if (!next.done) { queued.delete(next.value[0]); send(next.value[0], next.value[1]) }
+  }
+
+  function slider(item) {
+    const row = element("div", `rv-slider rv-w-${item.key}`)
+    const id = `rv-${item.key}-${uid}`
+    const label = element("label", "rv-slider-label")
+    label.htmlFor = id
+    const shown = element("b")
+    label.append(element("span", null, `${item.label}: `), shown)
+    const line = element("div", "rv-slider-line")
+    const range = element("input")
+    range.type = "range"
+    range.id = id
+    range.min = item.start
+    range.max = item.end
+    range.step = "any"  // a typed value stays exact; drags and keys make the steps below
+    const box_wrap = element("span", `rv-w-${item.key}-box rv-value-box`)
+    const box = element("input")
+    box.type = "number"
+    box.step = item.step
+    box.setAttribute("aria-label", `${item.label}, typed value`)
+    box_wrap.append(box)
+    line.append(range, box_wrap)
+    row.append(label, line)
+    const state = {dragging: false, pending: null, frame: null}
+
+    function show(value, from_server) {
+      range.setAttribute("aria-valuetext", spoken(item, value))
+      if (!(from_server && state.dragging)) { range.value = value; shown.textContent = format(item, value) }
+      box.value = Number(Number(value).toPrecision(12))
+    }
+    // a drag sends at most one value per animation frame (the latest)
+    function send_soon(value) {
+      state.pending = value
+      if (state.frame == null) {
+        state.frame = requestAnimationFrame(() => {
+          const v = state.pending
+          state.frame = null
+          state.pending = null
+          send(item.key, v)
+        })
+      }
+    }
+    range.addEventListener("pointerdown", () => { state.dragging = true })
+    const release = () => {
+      if (!state.dragging) { return }
+      state.dragging = false
+      if (state.pending == null && model.values[item.key] != null) { show(model.values[item.key], true) }
+    }
+    range.addEventListener("pointerup", release)
+    range.addEventListener("pointercancel", release)
+    range.addEventListener("input", () => {
+      // a drag moves in the declared step (the browser's own steps would count from the range's start)
+      const v = Math.min(item.end, Math.max(item.start,
+        Number((Math.round(Number(range.value) / item.step) * item.step).toPrecision(12))))
+      shown.textContent = format(item, v)
+      send_soon(v)
+    })
+    range.addEventListener("keydown", (event) => {
+      const n = {ArrowRight: 1, ArrowUp: 1, ArrowLeft: -1, ArrowDown: -1, PageUp: 10, PageDown: -10}[event.key]
+      const now = Number(model.values[item.key])
+      let v
+      if (n != null) { v = now + n * item.key_step } else if (event.key === "Home") { v = item.start }
+      else if (event.key === "End") { v = item.end } else { return }
+      event.preventDefault()
+      v = Math.min(item.end, Math.max(item.start, Number(v.toPrecision(12))))
+      show(v, false)
+      send(item.key, v)
+    })
+    box.addEventListener("change", () => { send(item.key, typed(box)) })
+    return {row, show, control: {start: item.start, end: item.end, set: (v) => { show(v, false); send(item.key, v) }}}
+  }
+
+  // an empty or unreadable box is sent as typed: the server's message says what is expected
+  function typed(box) { return box.value === "" ? (box.validity.badInput ? "not a number" : "") : Number(box.value) }
+
+  function choice(item) {
+    const row = element("div", `rv-choice rv-w-${item.key}`)
+    const label = element("div", "rv-choice-label", item.label)
+    label.id = `rv-${item.key}-${uid}`
+    const group = element("div", "rv-choice-buttons")
+    group.setAttribute("role", "group")
+    group.setAttribute("aria-labelledby", label.id)
+    const buttons = item.options.map((text, i) => {
+      const b = element("button", "rv-choice-button", text)
+      b.type = "button"
+      b.addEventListener("click", () => { show(i); send(item.key, i) })
+      group.append(b)
+      return b
+    })
+    row.append(label, group)
+    function show(index) {
+      buttons.forEach((b, i) => {
+        const on = i === Number(index)
+        b.setAttribute("aria-pressed", on ? "true" : "false")
+        b.classList.toggle("rv-active", on)
+      })
+    }
+    return {row, show, control: {set: (v) => { send(item.key, v) }}}
+  }
+
+  function number(item, line) {
+    const wrap = element("label", `rv-number rv-w-${item.key}`)
+    const box = element("input")
+    box.type = "number"
+    box.step = item.step
+    wrap.append(element("span", "rv-number-label", item.label), box)
+    line.append(wrap)
+    box.addEventListener("change", () => { send(item.key, typed(box)) })
+    const show = (value) => { box.value = Number(Number(value).toPrecision(12)) }
+    return {row: wrap, show, control: {set: (v) => { show(v); send(item.key, v) }}}
+  }
+
+  function check(item) {
+    const row = element("label", `rv-check rv-w-${item.key}`)
+    const box = element("input")
+    box.type = "checkbox"
+    row.append(box, element("span", null, item.label))
+    box.addEventListener("change", () => { send(item.key, box.checked) })
+    const show = (value) => { box.checked = Boolean(value) }
+    return {row, show, control: {set: (v) => { show(v); send(item.key, v) }}}
+  }
+
+  let numbers = null  // consecutive number boxes share one line
+  for (const item of model.items) {
+    let made
+    if (item.kind === "number") {
+      if (numbers == null) { numbers = element("div", "rv-numbers"); body.append(numbers) }
+      made = number(item, numbers)
+    } else {
+      numbers = null
+      made = item.kind === "slider" ? slider(item) : item.kind === "choice" ? choice(item) : check(item)
+      body.append(made.row)
+    }
+    if (item.note) {
+      made.note = element("div", `rv-note-${item.note}`)
+      made.row.append(made.note)
+    }
+    made.item = item
+    rows[item.key] = made
+    const entries = registry[item.key] || (registry[item.key] = [])
+    entries.push({el: made.row, get: () => model.values[item.key], ...made.control})
+  }
+
+  function show_values() {
+    for (const [key, made] of Object.entries(rows)) {
+      const v = model.values[key]
+      if (v != null) { made.show(v, true) }
+    }
+  }
+  function show_notes() {
+    for (const made of Object.values(rows)) {
+      if (made.note == null) { continue }
+      const html = model.notes[made.item.note] || ""
+      if (made.note.innerHTML !== html) { made.note.innerHTML = html }
+    }
+  }
+  show_values()
+  show_notes()
+  model.on("values", show_values)
+  model.on("revision", () => { show_values(); answered() })
+  model.on("notes", show_notes)
+  return card
+}

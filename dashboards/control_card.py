@@ -1,0 +1,177 @@
+"""A sidebar card of controls as one page element: :class:`ControlCard`.
+
+The card's controls are drawn by the browser's own inputs (``assets/control_card.js``) in a
+``<details>`` card: each slider as its label with the value, an ``<input type=range>``, a box to
+type the value and its note; each choice as its buttons; the Δt boxes side by side; a checkbox. A
+card is one Panel object and one Bokeh model, where a Panel card with a slider, a typed-value box,
+their row and a note per control were about twenty (the sidebar was most of a session's models and
+most of its build time).
+
+The values live where they did: each control has its Panel widget (``controls.slider``,
+``controls.choice``, ``controls.duration_input``, a Checkbox), linked to the model's parameter and
+guarded by the :class:`~dashboards.controls.InputGuard`, which is not placed on the page (a notebook
+cell may show it). What the page sends (a message ``{key, value}``) goes through that widget's client
+path (:func:`dashboards.panel_compat.client_change`), so the guard's checks and messages are the same;
+the card then shows the value the widget holds, which snaps a refused value back.
+"""
+from __future__ import annotations
+
+import logging
+import re
+
+import param
+from panel.custom import JSComponent
+
+from rollover.resources import read_asset_text
+
+from . import panel_compat as compat
+from .controls import label_name_unit
+
+__all__ = ["ControlCard", "CONTROL_CARD_JS", "CONTROL_CARD_CSS", "control_item"]
+
+log = logging.getLogger(__name__)
+
+CONTROL_CARD_JS = read_asset_text("control_card.js")
+
+#: The card's look (like Panel's cards beside it): a grey title bar, then each control with its note.
+CONTROL_CARD_CSS = """
+:host { display: block; width: 100%; }
+.rv-card { border: 1px solid #d7dbe0; border-radius: 4px; background: #fff; margin: 4px; }
+.rv-card-title { background: #f3f5f8; padding: 8px 10px; font-weight: bold; font-size: 15px; cursor: pointer;
+                 color: #1a1a1a; border-radius: 4px 4px 0 0; }
+.rv-card-body { padding: 6px 0 4px 0; }
+.rv-slider, .rv-choice, .rv-check, .rv-numbers { margin: 2px 10px 8px 10px; }
+.rv-slider-label, .rv-choice-label { display: block; font-size: 13px; color: #1a1a1a; margin-bottom: 2px; }
+.rv-choice-label { font-weight: bold; }
+.rv-slider-line { display: flex; align-items: center; gap: 8px; }
+.rv-slider-line input[type=range] { flex: 1 1 auto; min-width: 0; accent-color: #0b5cad; height: 24px; margin: 0; }
+.rv-value-box input, .rv-number input { width: 88px; box-sizing: border-box; font: inherit; font-size: 13px;
+    padding: 3px 4px; border: 1px solid #767676; border-radius: 4px; color: #1a1a1a; background: #fff; }
+.rv-numbers { display: flex; flex-wrap: wrap; gap: 10px; }
+.rv-number { display: flex; flex-direction: column; font-size: 13px; color: #1a1a1a; gap: 2px; }
+.rv-number input { width: 130px; }
+.rv-choice-buttons { display: flex; }
+.rv-choice-button { flex: 1 1 0; font: inherit; font-size: 13px; padding: 5px 6px; border: 1px solid #767676;
+                    background: #fff; color: #1a1a1a; cursor: pointer; }
+.rv-choice-button + .rv-choice-button { border-left: none; }
+.rv-choice-button:first-child { border-radius: 4px 0 0 4px; }
+.rv-choice-button:last-child { border-radius: 0 4px 4px 0; }
+.rv-choice-button.rv-active { background: #0b5cad; color: #fff; border-color: #0b5cad; }
+.rv-check { display: flex; align-items: center; gap: 6px; font-size: 13px; color: #1a1a1a; }
+.rv-card :focus-visible { outline: 2px solid #0b5cad; outline-offset: 2px; }
+.rv-ctl-note { color: #595959; font-size: 11px; margin: 2px 0 0 0; line-height: 1.25; }
+"""
+
+#: The Bokeh property a control's page value stands for, by kind.
+_PROPERTY = {"slider": "value", "number": "value", "choice": "active", "check": "active"}
+
+
+def _decimals(number_format):
+    """Digits after the point of a numbro format ("0.000" -> 3, "0,0" -> 0)."""
+    m = re.search(r"\.(0+)", number_format or "")
+    return len(m.group(1)) if m else 0
+
+
+def control_item(key, kind, widget, key_step=None, note=None):
+    """What the page needs to draw control ``key`` of ``kind`` ("slider", "choice", "number" or "check"),
+    whose value ``widget`` (a Panel widget, in its display unit) holds; ``note``: the key of its note."""
+    label = widget.name or key
+    item = dict(key=key, kind=kind, label=label, note=note)
+    if kind == "slider":
+        fmt = widget.format if isinstance(widget.format, str) else ""
+        item.update(unit=label_name_unit(label)[1], start=float(widget.start), end=float(widget.end),
+                    step=float(widget.step), key_step=float(key_step), decimals=_decimals(fmt), grouping="," in fmt)
+    elif kind == "number":
+        item.update(step=float(widget.step))
+    elif kind == "choice":
+        item.update(options=list(widget.labels))
+    return item
+
+
+class ControlCard(JSComponent):
+    """A card of controls drawn by the browser's native inputs, their values held by Panel widgets.
+
+    Parameters
+    ----------
+    title : str
+        The card's title.
+    controls : list of tuple
+        ``(key, kind, widget, key_step, note)`` per control, in page order (see :func:`control_item`).
+    """
+
+    title = param.String(default="", doc="The card's title.")
+    items = param.List(default=[], doc="One dict per control (:func:`control_item`), in page order.")
+    values = param.Dict(default={}, doc="Control key -> the value held as the page shows it (a slider's or box's "
+                                        "number in its display unit, a choice's option index, a checkbox's state).")
+    notes = param.Dict(default={}, doc="Note key -> the note (HTML) under its control.")
+    revision = param.Integer(default=0, doc="Counts the page's values answered; the page shows the held values "
+                                            "again at each (a refused value snaps back) and sends its next one.")
+
+    _esm = CONTROL_CARD_JS
+    _stylesheets = [CONTROL_CARD_CSS]
+
+    def __init__(self, title, controls, **params):
+        params.setdefault("sizing_mode", "stretch_width")
+        params.setdefault("margin", 0)
+        self.widgets = {key: widget for key, _, widget, *_ in controls}
+        self._kinds = {key: kind for key, kind, *_ in controls}
+        items = [control_item(key, kind, widget, *rest) for key, kind, widget, *rest in controls]
+        super().__init__(title=title, items=items, values={k: self._shown(k) for k in self.widgets}, **params)
+        for key, widget in self.widgets.items():
+            widget.param.watch(lambda event, _key=key: self._follow(_key), "value")
+
+    @property
+    def keys(self):
+        """The keys of the card's controls, in page order."""
+        return tuple(self.widgets)
+
+    @property
+    def note_keys(self):
+        """The keys of the notes the card shows."""
+        return tuple(i["note"] for i in self.items if i["note"])
+
+    def _shown(self, key):
+        """The value of control ``key`` as the page shows it (the widget's own Bokeh property)."""
+        widget, prop = self.widgets[key], _PROPERTY[self._kinds[key]]
+        return compat.widget_properties(widget, {"value": widget.value}).get(prop)
+
+    def _follow(self, key):
+        shown = self._shown(key)
+        if self.values.get(key) != shown:
+            self.values = {**self.values, key: shown}
+
+    def receive(self, key, value):
+        """Apply what the page sent for control ``key``: through the widget's own client path (its checks,
+        its message), then answer with the value it holds (a refused value snaps back). An unknown key
+        changes nothing."""
+        widget = self.widgets.get(key) if isinstance(key, str) else None
+        if widget is None:
+            log.warning("a control card got a value for an unknown control %r", key)
+            self.revision += 1
+            return
+        try:
+            compat.client_change(widget, {_PROPERTY[self._kinds[key]]: value})
+        finally:
+            shown = self._shown(key)
+            if self.values.get(key) != shown:
+                self.values = {**self.values, key: shown}
+            else:  # (the page's model may hold what it sent: a patch of ``values``)
+                self.param.trigger("values")
+            self.revision += 1  # the answer: the page shows the held values (a refused one snaps back)
+
+    def _handle_msg(self, msg):
+        if isinstance(msg, dict):
+            self.receive(msg.get("key"), msg.get("value"))
+
+    def _process_events(self, events):
+        """A client's change of the card's own properties (the page sends messages; a modified page may
+        patch ``values``): each changed value goes through :meth:`receive`, anything else is ignored."""
+        values = events.get("values")
+        if not isinstance(values, dict):
+            if events:
+                log.warning("a control card ignored a client change of %s", ", ".join(map(str, events)))
+                self.param.trigger("values")
+            return
+        changed = [(k, v) for k, v in values.items() if k not in self.values or self.values[k] != v]
+        for key, value in changed or [(None, None)]:
+            self.receive(key, value)
