@@ -1,7 +1,7 @@
 // A sidebar card of the dashboard's controls drawn by the browser's own inputs
 // (dashboards.control_card.ControlCard): a <details> card with its title; per slider a label with its
 // value, an <input type=range>, a box to type the value and a note; per choice its buttons; number
-// boxes side by side; checkboxes. A change is sent to the server as a message {key, value}; the server
+// boxes side by side; a range's two ends; a drop-down list; checkboxes. A change is sent to the server as a message {key, value}; the server
 // checks it and answers with the held values and a new revision (a refused value snaps back).
 // A slider's arrow keys move one declared step (about 1 % of the range), PageUp/PageDown ten, Home/End
 // to the ends, and it announces its value unrounded, with the unit.
@@ -160,8 +160,41 @@ export function render({ model, el }) {
     return {row: wrap, show, control: {set: (v) => { show(v); send(item.key, v) }}}
   }
 
+  function range_pair(item) {
+    // a range: its low and high ends in two boxes
+    const row = element("div", `rv-range rv-w-${item.key}`)
+    const label = element("div", "rv-choice-label", item.label)
+    const line = element("div", "rv-numbers")
+    const ends = ["low", "high"].map((end) => {
+      const wrap = element("label", "rv-number")
+      const box = element("input")
+      box.type = "number"
+      box.step = item.step
+      wrap.append(element("span", "rv-number-label", `${end} [${item.unit}]`), box)
+      line.append(wrap)
+      return box
+    })
+    row.append(label, line)
+    const send_pair = () => { send(item.key, ends.map(typed)) }
+    for (const box of ends) { box.addEventListener("change", send_pair) }
+    const show = (value) => {
+      if (Array.isArray(value)) { value.forEach((v, i) => { ends[i].value = Number(Number(v).toPrecision(6)) }) }
+    }
+    return {row, show, control: {set: (v) => { show(v); send(item.key, v) }}}
+  }
+
+  function select(item) {
+    const row = element("label", `rv-select rv-w-${item.key}`)
+    const box = element("select")
+    for (const text of item.options) { box.append(element("option", null, text)) }
+    row.append(element("span", "rv-number-label", item.label), box)
+    box.addEventListener("change", () => { send(item.key, box.value) })
+    const show = (value) => { box.value = value }
+    return {row, show, control: {set: (v) => { show(v); send(item.key, v) }}}
+  }
+
   function check(item) {
-    const row = element("label", `rv-check rv-w-${item.key}`)
+    const row = element("label", `rv-checkbox rv-w-${item.key}`)
     const box = element("input")
     box.type = "checkbox"
     row.append(box, element("span", null, item.label))
@@ -178,7 +211,7 @@ export function render({ model, el }) {
       made = number(item, numbers)
     } else {
       numbers = null
-      made = item.kind === "slider" ? slider(item) : item.kind === "choice" ? choice(item) : check(item)
+      made = {slider, choice, check, range: range_pair, select}[item.kind](item)
       body.append(made.row)
     }
     if (item.note) {

@@ -64,7 +64,12 @@ TRIVIAL_APP = textwrap.dedent('''
 MEASURE_JS = """
 async ({cls, source, values, gap}) => {
   const doc = Bokeh.documents[0];
-  const slider = [...doc.all_models].find(m => m.css_classes && m.css_classes.includes(cls));
+  // a Bokeh slider model (the trivial app, an older dashboard) or a control of the sidebar's cards
+  // (dashboards.control_card: what its range input sends on a drag)
+  const model = [...doc.all_models].find(m => m.css_classes && m.css_classes.includes(cls) && 'value' in m);
+  const key = cls.replace(/^rv-w-/, '');
+  const shown = ((window.__rollover_controls || {})[key] || []).filter(c => c.el.isConnected);
+  const slider = model != null ? model : {set value(v) { shown[shown.length - 1].set(v); }};
   const src = doc.get_model_by_name(source);
   const frame = () => new Promise(r => requestAnimationFrame(() => setTimeout(r, 0)));
   const sleep = ms => new Promise(r => setTimeout(r, ms));

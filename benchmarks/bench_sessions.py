@@ -154,6 +154,22 @@ def server_session_cost(proc, url, n):
     return statistics.median(pulls), statistics.median(gets)
 
 
+class CardValue:
+    """A control of a sidebar card (``dashboards.control_card``) seen through Bokeh's client API: setting
+    ``value`` patches the card's ``values``, which the server takes through the control's checks."""
+
+    def __init__(self, data, key):
+        self.data, self.key = data, key
+
+    @property
+    def value(self):
+        return self.data.values[self.key]
+
+    @value.setter
+    def value(self, v):
+        self.data.values = {**self.data.values, self.key: v}
+
+
 def updates_per_second(proc, url, clients, rounds, gap, slider_classes):
     """Server CPU [s] per processed update and the implied updates/s, for each slider class."""
     from bokeh.client import pull_session
@@ -166,6 +182,8 @@ def updates_per_second(proc, url, clients, rounds, gap, slider_classes):
             for s in sessions:
                 found = [m for m in s.document.models
                          if cls in (getattr(m, "css_classes", None) or []) and hasattr(m, "value")]
+                found += [CardValue(m.data, cls[len("rv-w-"):]) for m in s.document.models
+                          if hasattr(getattr(m, "data", None), "values") and cls[len("rv-w-"):] in m.data.values]
                 sliders.append(found[0] if found else None)
             if None in sliders:
                 continue

@@ -40,7 +40,11 @@ CONTROL_CARD_CSS = """
 .rv-card-title { background: #f3f5f8; padding: 8px 10px; font-weight: bold; font-size: 15px; cursor: pointer;
                  color: #1a1a1a; border-radius: 4px 4px 0 0; }
 .rv-card-body { padding: 6px 0 4px 0; }
-.rv-slider, .rv-choice, .rv-check, .rv-numbers { margin: 2px 10px 8px 10px; }
+.rv-slider, .rv-choice, .rv-checkbox, .rv-numbers, .rv-range, .rv-select { margin: 2px 10px 8px 10px; }
+.rv-range .rv-numbers { margin: 0; }
+.rv-select { display: flex; flex-direction: column; font-size: 13px; color: #1a1a1a; gap: 2px; }
+.rv-select select { font: inherit; font-size: 13px; padding: 3px 4px; border: 1px solid #767676; border-radius: 4px;
+                    color: #1a1a1a; background: #fff; max-width: 220px; }
 .rv-slider-label, .rv-choice-label { display: block; font-size: 13px; color: #1a1a1a; margin-bottom: 2px; }
 .rv-choice-label { font-weight: bold; }
 .rv-slider-line { display: flex; align-items: center; gap: 8px; }
@@ -57,13 +61,14 @@ CONTROL_CARD_CSS = """
 .rv-choice-button:first-child { border-radius: 4px 0 0 4px; }
 .rv-choice-button:last-child { border-radius: 0 4px 4px 0; }
 .rv-choice-button.rv-active { background: #0b5cad; color: #fff; border-color: #0b5cad; }
-.rv-check { display: flex; align-items: center; gap: 6px; font-size: 13px; color: #1a1a1a; }
+.rv-checkbox { display: flex; align-items: center; gap: 6px; font-size: 13px; color: #1a1a1a; }
 .rv-card :focus-visible { outline: 2px solid #0b5cad; outline-offset: 2px; }
 .rv-ctl-note { color: #595959; font-size: 11px; margin: 2px 0 0 0; line-height: 1.25; }
 """
 
 #: The Bokeh property a control's page value stands for, by kind.
-_PROPERTY = {"slider": "value", "number": "value", "choice": "active", "check": "active"}
+_PROPERTY = {"slider": "value", "number": "value", "range": "value", "select": "value", "choice": "active",
+             "check": "active"}
 
 
 def _decimals(number_format):
@@ -73,7 +78,8 @@ def _decimals(number_format):
 
 
 def control_item(key, kind, widget, key_step=None, note=None):
-    """What the page needs to draw control ``key`` of ``kind`` ("slider", "choice", "number" or "check"),
+    """What the page needs to draw control ``key`` of ``kind`` ("slider", "number", "range", "choice", "select"
+    or "check"),
     whose value ``widget`` (a Panel widget, in its display unit) holds; ``note``: the key of its note."""
     label = widget.name or key
     item = dict(key=key, kind=kind, label=label, note=note)
@@ -83,7 +89,9 @@ def control_item(key, kind, widget, key_step=None, note=None):
                     step=float(widget.step), key_step=float(key_step), decimals=_decimals(fmt), grouping="," in fmt)
     elif kind == "number":
         item.update(step=float(widget.step))
-    elif kind == "choice":
+    elif kind == "range":
+        item.update(step=float(widget.step), unit=label_name_unit(label)[1])
+    elif kind in ("choice", "select"):
         item.update(options=list(widget.labels))
     return item
 
@@ -149,6 +157,8 @@ class ControlCard(JSComponent):
             log.warning("a control card got a value for an unknown control %r", key)
             self.revision += 1
             return
+        if self._kinds[key] == "range" and isinstance(value, list) and len(value) == 2:
+            value = tuple(value)  # (JSON has no tuples; a range widget takes one)
         try:
             compat.client_change(widget, {_PROPERTY[self._kinds[key]]: value})
         finally:

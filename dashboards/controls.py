@@ -303,9 +303,13 @@ class InputGuard:
 
     def cover(self, layout):
         """Guard every widget of ``layout`` not guarded yet with :func:`widget_checks` (an editable range
-        slider's boxes and slider with its label and fixed ends), so a control added to any view is guarded
-        without a hand list. Returns the number of widgets it guarded now."""
+        slider's boxes and slider with its label and fixed ends), and every widget whose value a
+        :class:`~dashboards.control_card.ControlCard` of ``layout`` shows, so a control added to any view is
+        guarded without a hand list. Returns the number of widgets it guarded now."""
+        from .control_card import ControlCard  # (it draws controls whose values these widgets hold)
+
         found = [w for w in layout.select(pn.widgets.Widget) if not isinstance(w, UNCHECKED_WIDGETS)]
+        found += [w for card in layout.select(ControlCard) for w in card.widgets.values()]
         owner = {}
         for w in found:
             if isinstance(w, pn.widgets.CompositeWidget):

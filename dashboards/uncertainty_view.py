@@ -43,6 +43,7 @@ from rollover.uncertainty import defaults
 from rollover.uncertainty import (DEFAULT_SPREADS, InputUncertainty, Normal, Spread, Uniform, default_uncertainty,
                                   uncertainty_analysis)
 
+from .control_card import ControlCard
 from .scheduler import TEXT_DELAY_MS
 from .tables import html_text
 from .uncertainty_charts import band_plot, elasticity_chart, sensitivity_chart, speed_histogram
@@ -191,6 +192,7 @@ class UncertaintyView(pn.viewable.Viewer):
         self._turning = False
         self._rest_generation = 0  # the deferred rest of a whole update (see _push)
         self._layout = None
+        self._controls = None  # the ControlCard of the spreads and counts, made when first shown
         self._v2_data = self.data  # what the V2 figures show (the last V2 while a new one is computed)
         self._generation = 0  # counts the analyses started; a V2 result of an older one is dropped
         self._v2_generation = None  # the analysis whose V2 part is being computed in the worker
@@ -437,10 +439,10 @@ class UncertaintyView(pn.viewable.Viewer):
             text = spreads_table_html(self.data["spreads"])
             if p["spreads"].object != text:
                 p["spreads"].object = text
-            for name in self._SPREADS:
-                text = self._basis_text(name)
-                if f"basis_{name}" in p and p[f"basis_{name}"].object != text:
-                    p[f"basis_{name}"].object = text
+            if self._controls is not None:
+                notes = {f"basis_{name}": self._basis_text(name) for name in self._SPREADS}
+                if notes != self._controls.notes:
+                    self._controls.notes = notes
 
     def _show_status(self, text):
         """The status line (always in the layout: showing or hiding a pane makes the browser lay out the
@@ -486,42 +488,47 @@ class UncertaintyView(pn.viewable.Viewer):
             "to the parameter's bounds), each with its basis; the Monte Carlo (seeded Sobol' sample) propagates "
             "them to CVS, V2 and the k_G bands, the indices say which input matters most "
             "(the method: docs/uncertainty.md).", sizing_mode="stretch_width")
-        # the card keeps about its final height while its controls arrive (the figures below do not jump)
-        controls = pn.Card(title="Spreads and samples", sizing_mode="stretch_width", collapsed=False,
-                           min_height=CONTROLS_HEIGHT)
+        # the card keeps about its final height until its controls arrive (the figures below do not jump)
+        holder = pn.Column(sizing_mode="stretch_width", min_height=CONTROLS_HEIGHT, margin=0)
 
-        def last_control():
-            controls.append(self._settings_row())
-            controls.min_height = None
+        def build_controls():
+            holder.objects = [self._controls_card()]
+            holder.min_height = None
 
-        self._in_turns([lambda name=name: controls.append(self._spread_control(name)) for name in self._SPREADS]
-                       + [last_control])
+        self._in_turns([build_controls])
         return pn.Column(
-            intro, controls, p["error"], p["status"], p["summary"], self._figure_area,
+            intro, holder, p["error"], p["status"], p["summary"], self._figure_area,
             pn.Card(p["spreads"], title="Spreads with their basis", sizing_mode="stretch_width", collapsed=True),
             sizing_mode="stretch_width", css_classes=["rv-uncertainty"])
 
-    def _spread_control(self, name):
-        """A spread's widget above its basis (a range's two value boxes and their arrows need the full width)."""
-        par = self.param[name]
-        if isinstance(par, param.Range):
-            w = pn.widgets.EditableRangeSlider.from_param(par, step=0.01, format="0[.]000",
-                                                          css_classes=[f"rv-w-u-{name}"], width=420)
-        else:
-            w = pn.widgets.FloatSlider.from_param(par, step=0.5 if name == "track_sigma" else 0.1,
-                                                  css_classes=[f"rv-w-u-{name}"], width=420)
-        basis = self._panes[f"basis_{name}"] = pn.pane.HTML(self._basis_text(name), sizing_mode="stretch_width",
-                                                            margin=(0, 10))
-        return pn.Column(w, basis, sizing_mode="stretch_width", margin=(0, 0, 6, 0))
+    def _control_widgets(self):
+        """``(key, kind, widget, keyboard step, note)`` of each control: a spread above its basis, then the
+        sample counts and the band's component. The widgets hold the values (linked to this view's
+        parameters); the page draws them in one :class:`~dashboards.control_card.ControlCard`."""
+        controls = []
+        for name in self._SPREADS:
+            par = self.param[name]
+            key = f"u-{name}"
+            if isinstance(par, param.Range):
+                w = pn.widgets.EditableRangeSlider.from_param(par, step=0.01, format="0[.]000", css_classes=[f"rv-w-{key}"])
+                controls.append((key, "range", w, None, f"basis_{name}"))
+            else:
+                w = pn.widgets.FloatSlider.from_param(par, step=0.5 if name == "track_sigma" else 0.1,
+                                                      css_classes=[f"rv-w-{key}"])
+                controls.append((key, "slider", w, (w.end - w.start) / 100, f"basis_{name}"))
+        for k in ("n_samples", "n_v2", "n_sobol_v2"):
+            controls.append((f"u-{k}", "number", pn.widgets.IntInput.from_param(self.param[k], css_classes=[f"rv-w-u-{k}"],
+                                                                                description=self.param[k].doc), None, None))
+        controls.append(("u-component", "select", pn.widgets.Select.from_param(
+            self.param.component, css_classes=["rv-w-u-component"], description=self.param.component.doc), None, None))
+        return controls
 
-    def _settings_row(self):
-        return pn.FlexBox(*[pn.widgets.IntInput.from_param(self.param[k], css_classes=[f"rv-w-u-{k}"], width=220,
-                                                           description=self.param[k].doc)
-                            for k in ("n_samples", "n_v2", "n_sobol_v2")],
-                          pn.widgets.Select.from_param(self.param.component, width=220,
-                                                       css_classes=["rv-w-u-component"],
-                                                       description=self.param.component.doc),
-                          sizing_mode="stretch_width")
+    def _controls_card(self):
+        """The spreads and sample counts as one card of native inputs (each spread with its basis)."""
+        card = self._controls = ControlCard("Spreads and samples", self._control_widgets(),
+                                            css_classes=["rv-u-controls"])
+        card.notes = {f"basis_{name}": self._basis_text(name) for name in self._SPREADS}
+        return card
 
     def _build_figures(self):
         """The Bokeh figures (:class:`TabFigure`, sources updated in place from then on), each in a slot

@@ -126,8 +126,6 @@ def off_the_browser_loop(fn, *args):
 #: A valid vehicle file's name made of markup: Choices.js (Bokeh's MultiChoice, ``allowHTML: true``) would
 #: run it if the Compare choice "File: NAME" reached it as HTML.
 MARKUP_FILE_NAME = '<img src=x onerror="window.__xss=1">.json'
-_COMPARE_READY_JS = ("() => window.Bokeh && Bokeh.documents.length > 0 && [...Bokeh.documents[0].all_models]"
-                     ".some(m => m.css_classes && m.css_classes.includes('rv-w-cg_height'))")
 _COMPARE_OPTIONS_JS = """() => {
   const m = [...Bokeh.documents[0].all_models].find(m => m.css_classes && m.css_classes.includes('rv-w-compare'));
   return m == null ? null : {options: m.options.map(o => Array.isArray(o) ? o[1] : o), value: m.value};
@@ -152,7 +150,7 @@ def compare_upload_of_a_markup_name(browser, base):
         errors = []
         page.on("pageerror", lambda e: errors.append(str(e)))
         page.goto(f"{base}/app")
-        page.wait_for_function(_COMPARE_READY_JS, timeout=60000)
+        page.wait_for_function(CONTROLS_READY_JS, timeout=60000)
         page.locator(".rv-w-vehicle_upload input[type=file]").first.set_input_files(
             files=[{"name": MARKUP_FILE_NAME, "mimeType": "application/json",
                     "buffer": dump_vehicle(Coach.paper()).encode("utf-8")}])

@@ -15,9 +15,9 @@ def test_every_control_refuses_every_bad_value_clearly():
                               f"{c['message'][:120]}" for c in bad[:25])
     kinds = {r["widget"] for r in rows if r["tried"]}
     # the walk reached the sidebar, the tabs, Compare, Uncertainty, the motion player and the upload
-    assert {"FloatSlider", "Select", "MultiChoice", "IntInput", "RangeSlider", "Player", "FileInput", "Tabs",
-            "CardControl (slider)", "CardControl (choice)", "CardControl (number)", "CardControl (check)"} <= kinds, kinds
-    # every control of the sidebar's cards, reached through its card's page element
+    assert {"Select", "MultiChoice", "Player", "FileInput", "Tabs", "CardControl (slider)", "CardControl (choice)",
+            "CardControl (number)", "CardControl (check)", "CardControl (range)", "CardControl (select)"} <= kinds, kinds
+    # every control of the sidebar's cards and of the Uncertainty tab's, reached through its card's page element
     on_cards = {r["control"] for r in rows if r["widget"].startswith("CardControl") and r["tried"]}
-    assert len(on_cards) == 15 + 2 + 2 + 1, on_cards  # sliders, choices, Δt boxes, the log-axis checkbox
-    assert len(cases) > 390  # (a sidebar slider and its typed value are one control of its card, one path)
+    assert len(on_cards) == 15 + 2 + 2 + 1 + 6 + 4, on_cards  # sidebar: sliders, choices, Δt, log axis; spreads, counts
+    assert len(cases) > 350  # (a slider and its typed value, a range and its two boxes: one control of a card, one path)

@@ -199,13 +199,6 @@ def test_a_control_value_of_the_wrong_kind_gets_a_message(dash, key, events, exp
     assert w.value == before
 
 
-def _widget_of_class(dash, css_class):
-    import panel as pn
-
-    return next(w for w in dash.tabs.select(pn.widgets.Widget) + dash.__panel__().select(pn.widgets.Widget)
-                if css_class in (w.css_classes or []))
-
-
 @pytest.mark.parametrize("css_class, value, expected", [
     ("rv-w-u-mass_sigma", 1e308, "Mass m: σ must lie in [0, 20] % of m (got 1e+308 % of m)"),
     ("rv-w-u-track_sigma", float("nan"), "Track T: σ must be a finite number in mm (got nan)"),
@@ -214,29 +207,34 @@ def _widget_of_class(dash, css_class):
     ("rv-w-u-component", "no such option", "§2.2 band component must be one of"),
 ])
 def test_the_uncertainty_controls_refuse_in_their_unit(dash, css_class, value, expected):
-    """The Uncertainty tab's spreads and counts (no declaration of their own) answer like the sidebar's."""
+    """The Uncertainty tab's spreads and counts (no declaration of their own) answer like the sidebar's, as the
+    page sends them (its card's message) and through the widget that holds each (a notebook cell may show it)."""
     from dashboards.dashboard_common import UNCERTAINTY_TAB
 
     dash.tabs.active = UNCERTAINTY_TAB
-    w = _widget_of_class(dash, css_class)
+    card, key = dash.uncertainty_view._controls, css_class[len("rv-w-"):]
+    w = card.widgets[key]
     held = w.value
+    card.receive(key, value)
+    assert expected in html.unescape(message(dash))
+    assert w.value == held and card.values[key] == held
+    dash.input_guard._set("")
     w._process_events({"value": value})
     assert expected in html.unescape(message(dash))
     assert w.value == held
 
 
-def test_an_editable_range_boxes_refuse_beyond_the_fixed_ends(dash):
-    import panel as pn
-
+def test_a_range_beyond_the_fixed_ends_is_refused(dash):
     from dashboards.dashboard_common import UNCERTAINTY_TAB
 
     dash.tabs.active = UNCERTAINTY_TAB
-    k1_range = _widget_of_class(dash, "rv-w-u-k1_range")
-    box = next(w for w in k1_range._composite.select(pn.widgets.FloatInput))
-    held = k1_range.value
-    box._process_events({"value": 1e308})
+    card = dash.uncertainty_view._controls
+    held = card.widgets["u-k1_range"].value
+    card.receive("u-k1_range", [0.3, 1e308])
     assert "Inertia coefficient k₁: uniform range must lie in [0.05, 2] (got 1e+308)" in html.unescape(message(dash))
-    assert k1_range.value == held
+    assert card.widgets["u-k1_range"].value == held and tuple(card.values["u-k1_range"]) == tuple(held)
+    card.receive("u-k1_range", [0.3, 0.7])  # inside the ends: taken (a list, as JSON sends it)
+    assert message(dash) == "" and dash.uncertainty_view.k1_range == (0.3, 0.7)
 
 
 @pytest.mark.parametrize("value, expected", [("", "the file is empty (0 bytes)"),

@@ -85,7 +85,7 @@ def _status(view):
 
 
 def _parts(view):
-    """What the first view has built so far: its controls and figures."""
+    """What the first view has built so far: its controls (one card of all of them) and figures."""
     layout = view._layout
     return len(layout[1].objects), list(view._figures or {})
 
@@ -103,9 +103,10 @@ def test_first_view_builds_one_part_per_turn_the_cvs_histogram_first(served):
     assert _hist(view, "cvs_hist")[1].sum() == COUNTS["n_samples"]
     assert all(0 <= b - a <= 1 for a, b in zip(controls, controls[1:]))  # at most one part per turn
     assert all(0 <= len(b) - len(a) <= 1 for a, b in zip(figures, figures[1:]))
-    assert all(c == 7 or len(f) <= 1 for c, f in seen)  # then the six spreads and the counts, then the rest
-    assert controls[-1] == 7 and figures[-1] == list(BUILD_ORDER) and sorted(BUILD_ORDER) == sorted(FIGURES)
+    assert all(c == 1 or len(f) <= 1 for c, f in seen)  # then the card of spreads and counts, then the rest
+    assert controls[-1] == 1 and figures[-1] == list(BUILD_ORDER) and sorted(BUILD_ORDER) == sorted(FIGURES)
     assert view._layout[1].min_height is None  # the card's reserved height released
+    assert len(view._controls.keys) == 6 + 4  # the six spreads, the three counts and the band's component
 
 
 def test_a_spread_change_paints_the_cvs_part_before_the_v2_part(served):

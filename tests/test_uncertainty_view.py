@@ -167,8 +167,9 @@ def test_body_height_range_widget_follows_without_a_second_run(view):
     view.scenario.coach.body_height = 4.0
     view.update()
     assert view.n_updates == n + 1
-    widget = [w for w in layout.select(lambda o: "rv-w-u-body_height_range" in getattr(o, "css_classes", []))][0]
-    assert tuple(widget.value) == pytest.approx((3.8, 4.3))
+    card = view._controls
+    assert tuple(card.widgets["u-body_height_range"].value) == pytest.approx((3.8, 4.3))
+    assert tuple(card.values["u-body_height_range"]) == pytest.approx((3.8, 4.3))  # what the page shows
 
 
 def test_a_vy0_move_recomputes_only_the_impact(view):
