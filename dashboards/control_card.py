@@ -129,6 +129,11 @@ class ControlCard(JSComponent):
             widget.param.watch(lambda event, _key=key: self._follow(_key), "value")
 
     @property
+    def held_widgets(self):
+        """The widgets that hold the card's values (the input guard covers them: :meth:`dashboards.controls.InputGuard.cover`)."""
+        return list(self.widgets.values())
+
+    @property
     def keys(self):
         """The keys of the card's controls, in page order."""
         return tuple(self.widgets)

@@ -303,13 +303,12 @@ class InputGuard:
 
     def cover(self, layout):
         """Guard every widget of ``layout`` not guarded yet with :func:`widget_checks` (an editable range
-        slider's boxes and slider with its label and fixed ends), and every widget whose value a
-        :class:`~dashboards.control_card.ControlCard` of ``layout`` shows, so a control added to any view is
-        guarded without a hand list. Returns the number of widgets it guarded now."""
-        from .control_card import ControlCard  # (it draws controls whose values these widgets hold)
-
+        slider's boxes and slider with its label and fixed ends), and the ``held_widgets`` of a page element
+        that draws controls whose values they hold (a :class:`~dashboards.control_card.ControlCard`), so a
+        control added to any view is guarded without a hand list. Returns the number of widgets it guarded now."""
         found = [w for w in layout.select(pn.widgets.Widget) if not isinstance(w, UNCHECKED_WIDGETS)]
-        found += [w for card in layout.select(ControlCard) for w in card.widgets.values()]
+        # the widgets holding the values that a page element draws (a ControlCard's ``held_widgets``)
+        found += [w for o in layout.select(lambda o: hasattr(o, "held_widgets")) for w in o.held_widgets]
         owner = {}
         for w in found:
             if isinstance(w, pn.widgets.CompositeWidget):

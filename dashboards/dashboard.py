@@ -235,9 +235,10 @@ class RolloverDashboard(pn.viewable.Viewer):
         tabs.param.watch(self._on_tab, "active")
         self.input_guard.add(tabs, {"active": C.index_check("Tab", lambda: len(tabs.objects))})
         self.report_button = self._report_button()
-        side = L.sidebar(self.widgets, self.control_notes, self.vehicle)
+        cards = self.control_notes.cards = L.control_cards(self.widgets)  # the notes go to their cards
+        side = L.sidebar(self.vehicle, self.control_notes.notes["preset"], cards)
         #: Control key -> the :class:`~dashboards.control_card.ControlCard` that shows it on the page.
-        self.control_cards = {k: card for card in self.control_notes.cards for k in card.keys}
+        self.control_cards = {k: card for card in cards for k in card.keys}
         return L.page(L.header(self.report_button), tabs, [self.speed_table.table, self.speed_table.standards,
                                                          self.engine_view],
                       side, [self.input_message, self.validity.alert, self.url_check])

@@ -9,10 +9,10 @@ from rollover.parameters import PARAMETERS
 from . import controls as C
 from .accessibility import LAYOUT_CSS, WRAP_CSS
 from .dashboard_common import CONTROL_NOTES, CSS
-from .glossary_view import AboutView
 from .control_card import ControlCard
+from .glossary_view import AboutView
 
-__all__ = ["placed_when_shown", "sidebar", "header", "first_screen", "page"]
+__all__ = ["placed_when_shown", "control_cards", "sidebar", "header", "first_screen", "page"]
 
 #: The note pane shown under a control, where its key is not the parameter's name.
 _NOTE_OF = {"inertia_source": "inertia"}
@@ -46,27 +46,29 @@ def placed_when_shown(container, after, *panes):
         pane.param.watch(on_visible, "visible")
 
 
-def sidebar(widgets, control_notes, vehicle):
-    """The sidebar: the Vehicle card (a :class:`~dashboards.vehicle_card.VehicleCard`), then one
-    :class:`~dashboards.control_card.ControlCard` per group of :func:`dashboards.controls.sidebar_cards`
-    (each slider with its typed value and its note, each choice with its note), drawn from the Panel
-    widgets ``widgets[key]`` that hold the values; ``control_notes`` gives the notes."""
-    notes = control_notes.notes
-    files = vehicle.files_row()
-    card = pn.Card(vehicle.preset, notes["preset"], vehicle.reset, files, vehicle.notes_pane, title="Vehicle", **_CARD)
-    placed_when_shown(card, files, vehicle.message)
-    cards = [card]
+def control_cards(widgets):
+    """One :class:`~dashboards.control_card.ControlCard` per group of :func:`dashboards.controls.sidebar_cards`
+    (each slider with its typed value and its note, each choice with its note), drawn from the Panel widgets
+    ``widgets[key]`` that hold the values."""
+    cards = []
     for title, specs in C.sidebar_cards(PARAMETERS).items():
         controls = []
         for spec in specs:
             note = _NOTE_OF.get(spec.name, spec.name)
-            note = note if note in CONTROL_NOTES else None
             step = spec.keyboard_step if spec.control == "slider" else None
-            controls.append((spec.name, spec.control, widgets[spec.name], step, note))
+            controls.append((spec.name, spec.control, widgets[spec.name], step, note if note in CONTROL_NOTES else None))
         controls += [(key, "check", widgets[key], None, None) for key in _CARD_EXTRAS.get(title, ())]
         cards.append(ControlCard(title, controls, css_classes=["rv-control-card"]))
-    control_notes.cards = cards[1:]
-    return pn.Column(*cards, width=340, scroll=True, css_classes=["rv-sidebar"], margin=(0, 8, 0, 0))
+    return cards
+
+
+def sidebar(vehicle, preset_note, cards):
+    """The sidebar: the Vehicle card (a :class:`~dashboards.vehicle_card.VehicleCard` with the preset's note),
+    then the control ``cards`` (:func:`control_cards`)."""
+    files = vehicle.files_row()
+    card = pn.Card(vehicle.preset, preset_note, vehicle.reset, files, vehicle.notes_pane, title="Vehicle", **_CARD)
+    placed_when_shown(card, files, vehicle.message)
+    return pn.Column(card, *cards, width=340, scroll=True, css_classes=["rv-sidebar"], margin=(0, 8, 0, 0))
 
 
 def header(report_button):
