@@ -163,7 +163,8 @@ _DOCUMENT_SCRIPT = textwrap.dedent("""
 @needs_supported_bokeh
 def test_served_document_is_the_same_with_and_without():
     """Two fresh processes build the served first document (ids come from one counter, so they match)."""
-    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    # one hash seed for both: a page element's subscribed events are a set, serialised in hash order
+    env = dict(os.environ, PYTHONPATH=str(ROOT), PYTHONHASHSEED="0")
     out = {}
     for flag in ("0", "1"):
         run = subprocess.run([sys.executable, "-c", _DOCUMENT_SCRIPT, str(ROOT), flag], cwd=ROOT, env=env,
