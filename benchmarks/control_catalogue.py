@@ -101,7 +101,37 @@ def controls(dash, root):
             elif boxed and f"rv-w-{boxed}" in by_class:
                 label = by_class[f"rv-w-{boxed}"].name
         out.append((label or control_name(w), w))
-    return out
+    return out + card_controls(root)
+
+
+class CardControl:
+    """A control of a :class:`~dashboards.control_card.ControlCard`: the page sends its value as a message
+    ``{key, value}`` (:meth:`~dashboards.control_card.ControlCard.receive`), not as a widget's property."""
+
+    def __init__(self, card, key):
+        self.card, self.key = card, key
+        item = next(i for i in card.items if i["key"] == key)
+        self.name, self.kind = item["label"], item["kind"]
+        self.css_classes = [f"rv-w-{key}"]
+
+    @property
+    def value(self):
+        return self.card.values[self.key]
+
+    @property
+    def options(self):
+        return next(i for i in self.card.items if i["key"] == self.key).get("options")
+
+    def page_values(self, doc):
+        """The value the page's element holds for this control (one per model in ``doc``)."""
+        return [m.data.values.get(self.key) for _, (m, _) in self.card._models.items() if m.document is doc]
+
+
+def card_controls(root):
+    """``[(label, CardControl)]`` of every control card of ``root``."""
+    from dashboards.control_card import ControlCard
+
+    return [(c.name, c) for card in root.select(ControlCard) for c in (CardControl(card, k) for k in card.keys)]
 
 
 def client_property(widget):
@@ -120,7 +150,8 @@ def _applies(desc, value, widget, pname):
     whole = isinstance(current, int) and not isinstance(current, bool)
     if desc.startswith("1.5"):
         return whole
-    choice = isinstance(widget, (pn.widgets.Select, pn.widgets.MultiChoice, pn.widgets.RadioButtonGroup))
+    choice = (isinstance(widget, (pn.widgets.Select, pn.widgets.MultiChoice, pn.widgets.RadioButtonGroup))
+              or getattr(widget, "kind", None) == "choice")
     if desc == "an unknown option":
         return choice
     if desc == "a list of unknown names":
@@ -169,12 +200,11 @@ class _Records(logging.Handler):
 
 def try_value(dash, doc, label, widget, prop, pname, value):
     """``(outcome, message)`` of sending ``value`` for ``widget``'s ``prop`` as a page would."""
-    from html import unescape
-
     from dashboards import panel_compat as compat
-    from dashboards.controls import label_name_unit
 
     dash.input_guard._set("")
+    if isinstance(widget, CardControl):
+        return _try_card_control(dash, doc, label, widget, value)
     held = getattr(widget, pname)
     models = [m for m in _models(widget) if m.document is doc]  # a hidden tab's models are not on the page
     valid_for_bokeh = all(m.lookup(prop).property.is_valid(value) for m in models if prop in m.properties())
@@ -198,19 +228,53 @@ def try_value(dash, doc, label, widget, prop, pname, value):
         for lg, handlers, propagate in saved:
             lg.handlers[:] = handlers
             lg.propagate = propagate
-    message = unescape(_message(dash))
     if raised is not None or "Traceback" in err.getvalue() or any(r.exc_info for r in handler.records):
         return "traceback", f"{type(raised).__name__ if raised else 'logged'}: {raised or err.getvalue()[-200:]}"
     now = getattr(widget, pname)
     moved = not _same(now, held)
     expected = compat.widget_properties(widget, {pname: now}).get(prop, None)
     model_back = all(_same(_model_value(m, prop, expected), expected) for m in models if prop in m.properties())
+    return _outcome(dash, label, moved, model_back)
+
+
+def _outcome(dash, label, moved, back):
+    from html import unescape
+
+    from dashboards.controls import label_name_unit
+
+    message = unescape(_message(dash))
     if not message:
         return ("accepted" if moved else "silent"), ""
     name, unit = label_name_unit(label)
     name = re.sub(r"\s*\([^)]*\)$", "", name)  # "Vehicles to compare (2–4; ...)": its name without the hint
     names_it = name in message and (unit in ("", "-") or unit in message)
-    return ("clear" if names_it and not moved and model_back else "unclear"), message
+    return ("clear" if names_it and not moved and back else "unclear"), message
+
+
+def _try_card_control(dash, doc, label, control, value):
+    """:func:`try_value` for a control of a control card: the page's message, then the held value shown again."""
+    held = control.value
+    handler, err = _Records(), io.StringIO()
+    loggers = [logging.getLogger(n) for n in ("", "panel", "bokeh", "param", "dashboards")]
+    saved = [(lg, lg.handlers[:], lg.propagate) for lg in loggers]
+    for lg in loggers:
+        lg.handlers[:] = [handler]
+        lg.propagate = False
+    raised = None
+    try:
+        with contextlib.redirect_stderr(err):
+            control.card.receive(control.key, value)
+    except Exception as exc:  # noqa: BLE001 - what the census counts
+        raised = exc
+    finally:
+        for lg, handlers, propagate in saved:
+            lg.handlers[:] = handlers
+            lg.propagate = propagate
+    if raised is not None or "Traceback" in err.getvalue() or any(r.exc_info for r in handler.records):
+        return "traceback", f"{type(raised).__name__ if raised else 'logged'}: {raised or err.getvalue()[-200:]}"
+    moved = not _same(control.value, held)
+    back = all(_same(v, control.value) for v in control.page_values(doc))
+    return _outcome(dash, label, moved, back)
 
 
 def census():
@@ -224,7 +288,9 @@ def census():
     for tab in range(len(dash.tabs)):
         dash.tabs.active = tab
         for label, widget in found:
-            if id(widget) in results or not any(m.document is doc for m in _models(widget)):
+            shown = widget.page_values(doc) if isinstance(widget, CardControl) else [
+                m for m in _models(widget) if m.document is doc]
+            if id(widget) in results or not shown:
                 continue
             results[id(widget)] = _try_control(dash, doc, label, widget)
     dash.tabs.active = 0
@@ -240,7 +306,11 @@ def _try_control(dash, doc, label, widget):
     import panel as pn
 
     kind = type(widget).__name__
-    prop, pname = client_property(widget)
+    if isinstance(widget, CardControl):
+        kind = f"{type(widget).__name__} ({widget.kind})"
+        prop, pname = "message", "value"
+    else:
+        prop, pname = client_property(widget)
     if isinstance(widget, pn.widgets.CompositeWidget):  # no value of its own on the page: its parts are tried
         return dict(control=label, widget=kind, property="(parts)", tried=0, **{o: 0 for o in OUTCOMES}), []
     if kind in NOT_TRIED or prop is None:

@@ -35,7 +35,7 @@ from . import panel_compat as compat
 
 __all__ = ["SLIDERS", "KmhSlider", "slider", "choice", "duration_input", "INERTIA_OPTIONS", "InputGuard",
            "number_check", "index_check", "option_check", "slider_checks", "label_name_unit", "sliders_of",
-           "declaration", "sidebar_cards", "value_box", "typed_slider", "duration_check", "DURATION_ORDER",
+           "declaration", "declaration_of", "sidebar_cards", "duration_check", "DURATION_ORDER",
            "bounded_number_check", "range_check", "upload_check", "widget_checks", "UNCHECKED_WIDGETS", "control_name"]
 
 log = logging.getLogger(__name__)
@@ -52,6 +52,11 @@ def sidebar_cards(table):
     for p in sorted((p for p in table if p.card), key=lambda p: p.card_order):
         cards.setdefault(p.card, []).append(p)
     return cards
+
+
+def declaration_of(name, table=PARAMETERS):
+    """The declaration (:class:`rollover.parameters.Parameter`) named ``name`` in ``table``."""
+    return next(p for p in table if p.name == name)
 
 
 def declaration(owner, name):
@@ -298,9 +303,12 @@ class InputGuard:
 
     def cover(self, layout):
         """Guard every widget of ``layout`` not guarded yet with :func:`widget_checks` (an editable range
-        slider's boxes and slider with its label and fixed ends), so a control added to any view is guarded
-        without a hand list. Returns the number of widgets it guarded now."""
+        slider's boxes and slider with its label and fixed ends), and the ``held_widgets`` of a page element
+        that draws controls whose values they hold (a :class:`~dashboards.control_card.ControlCard`), so a
+        control added to any view is guarded without a hand list. Returns the number of widgets it guarded now."""
         found = [w for w in layout.select(pn.widgets.Widget) if not isinstance(w, UNCHECKED_WIDGETS)]
+        # the widgets holding the values that a page element draws (a ControlCard's ``held_widgets``)
+        found += [w for o in layout.select(lambda o: hasattr(o, "held_widgets")) for w in o.held_widgets]
         owner = {}
         for w in found:
             if isinstance(w, pn.widgets.CompositeWidget):
@@ -427,28 +435,6 @@ def duration_input(owner, name, step=None):
     """A number input for Δt min/max, linked to the scenario (step: the declaration's)."""
     step = declaration(owner, name).step if step is None else step
     return pn.widgets.FloatInput.from_param(owner.param[name], step=step, css_classes=[f"rv-w-{name}"], width=130)
-
-
-def value_box(key, slider_widget):
-    """A box to type the value of slider ``key`` in its own unit, following the slider both ways.
-
-    No ``start``/``end`` of its own: a typed value outside the parameter's range reaches the input
-    guard (add the box with :func:`slider_checks`), which refuses it with a message in the unit
-    instead of the box silently clamping it. A value beyond the slider's ends but inside the range
-    is accepted (the slider's handle then sits at its end).
-    """
-    box = pn.widgets.FloatInput(value=slider_widget.value, step=slider_widget.step, width=92, margin=(16, 6, 6, 0),
-                                css_classes=[f"rv-w-{key}-box", "rv-value-box"])
-    box.link(slider_widget, value="value", bidirectional=True)
-    return box
-
-
-def typed_slider(widgets, key, owner, guard):
-    """The slider ``widgets[key]`` beside its :func:`value_box` (kept as ``widgets[key + "_box"]`` and
-    guarded like the slider), as one row for the sidebar."""
-    box = widgets[f"{key}_box"] = value_box(key, widgets[key])
-    guard.add(box, slider_checks(key, owner))  # (a box sends value_throttled too)
-    return pn.Row(widgets[key], box, sizing_mode="stretch_width", margin=0)
 
 
 def slider_checks(key, owner):

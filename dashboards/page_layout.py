@@ -2,18 +2,17 @@
 messages that join the page only when first shown. Layout only: no state, no updates."""
 from __future__ import annotations
 
-import html
-
 import panel as pn
 
 from rollover.parameters import PARAMETERS
 
 from . import controls as C
 from .accessibility import LAYOUT_CSS, WRAP_CSS
-from .dashboard_common import CSS
+from .dashboard_common import CONTROL_NOTES, CSS
+from .control_card import ControlCard
 from .glossary_view import AboutView
 
-__all__ = ["placed_when_shown", "sidebar", "header", "first_screen", "page"]
+__all__ = ["placed_when_shown", "control_cards", "sidebar", "header", "first_screen", "page"]
 
 #: The note pane shown under a control, where its key is not the parameter's name.
 _NOTE_OF = {"inertia_source": "inertia"}
@@ -47,36 +46,29 @@ def placed_when_shown(container, after, *panes):
         pane.param.watch(on_visible, "visible")
 
 
-def _label(text):
-    return pn.pane.HTML(f"<b>{html.escape(text)}</b>", margin=(0, 10))
-
-
-def sidebar(widgets, notes, vehicle, owners, guard):
-    """The sidebar: the Vehicle card (a :class:`~dashboards.vehicle_card.VehicleCard`), then one card per
-    group of :func:`dashboards.controls.sidebar_cards`, each control with its note (``notes[key]``); each
-    slider beside its typed-value box (guarded by ``guard``; ``owners`` maps a declaration's owner to its object)."""
-    files = vehicle.files_row()
-    card = pn.Card(vehicle.preset, notes["preset"], vehicle.reset, files, vehicle.notes_pane, title="Vehicle", **_CARD)
-    placed_when_shown(card, files, vehicle.message)
-    cards = [card]
+def control_cards(widgets):
+    """One :class:`~dashboards.control_card.ControlCard` per group of :func:`dashboards.controls.sidebar_cards`
+    (each slider with its typed value and its note, each choice with its note), drawn from the Panel widgets
+    ``widgets[key]`` that hold the values."""
+    cards = []
     for title, specs in C.sidebar_cards(PARAMETERS).items():
-        items, inputs = [], []  # number boxes (Δt min/max) share one row
+        controls = []
         for spec in specs:
-            if spec.control == "number":
-                inputs.append(widgets[spec.name])
-                continue
-            if spec.control == "choice":
-                items.append(_label(spec.label))
-            items.append(C.typed_slider(widgets, spec.name, owners[spec.owner], guard) if spec.control == "slider"
-                         else widgets[spec.name])
             note = _NOTE_OF.get(spec.name, spec.name)
-            if note in notes:
-                items.append(notes[note])
-        if inputs:
-            items.append(pn.Row(*inputs))
-        items += [widgets[key] for key in _CARD_EXTRAS.get(title, ())]
-        cards.append(pn.Card(*items, title=title, **_CARD))
-    return pn.Column(*cards, width=340, scroll=True, css_classes=["rv-sidebar"], margin=(0, 8, 0, 0))
+            step = spec.keyboard_step if spec.control == "slider" else None
+            controls.append((spec.name, spec.control, widgets[spec.name], step, note if note in CONTROL_NOTES else None))
+        controls += [(key, "check", widgets[key], None, None) for key in _CARD_EXTRAS.get(title, ())]
+        cards.append(ControlCard(title, controls, css_classes=["rv-control-card"]))
+    return cards
+
+
+def sidebar(vehicle, preset_note, cards):
+    """The sidebar: the Vehicle card (a :class:`~dashboards.vehicle_card.VehicleCard` with the preset's note),
+    then the control ``cards`` (:func:`control_cards`)."""
+    files = vehicle.files_row()
+    card = pn.Card(vehicle.preset, preset_note, vehicle.reset, files, vehicle.notes_pane, title="Vehicle", **_CARD)
+    placed_when_shown(card, files, vehicle.message)
+    return pn.Column(card, *cards, width=340, scroll=True, css_classes=["rv-sidebar"], margin=(0, 8, 0, 0))
 
 
 def header(report_button):

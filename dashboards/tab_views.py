@@ -254,14 +254,17 @@ class ValidityView(pn.viewable.Viewer):
 
 
 class ControlNotes(pn.viewable.Viewer):
-    """The sidebar's notes under the controls (:func:`rollover.notes.control_notes`, the preset's provenance),
-    ``notes[control key]`` one HTML pane each."""
+    """The sidebar's notes under the controls (:func:`rollover.notes.control_notes`, the preset's provenance):
+    ``texts[note key]`` the HTML of each; ``notes[key]`` an HTML pane for a note shown on its own (the
+    preset's), and each :class:`~dashboards.control_card.ControlCard` in ``cards`` shows its controls' notes."""
 
     scenario = param.ClassSelector(class_=Scenario, doc="The scenario described.")
+    texts = param.Dict(default={}, doc="Note key -> its note (HTML; empty for none).")
 
-    def __init__(self, **params):
+    def __init__(self, in_cards=(), **params):
         super().__init__(**params)
-        self.notes = {k: _html(f"rv-note-{k}", margin=(0, 10)) for k in CONTROL_NOTES}
+        self.notes = {k: _html(f"rv-note-{k}", margin=(0, 10)) for k in CONTROL_NOTES if k not in in_cards}
+        self.cards = []
 
     def update(self):
         """(Nothing to plot: the notes are text.)"""
@@ -270,10 +273,15 @@ class ControlNotes(pn.viewable.Viewer):
         c = self.scenario.coach
         notes = control_notes(self.scenario)
         notes["preset"] = provenance_note(c.source, c.assumptions, c.g)
+        self.texts = texts = {k: f'<div class="rv-ctl-note">{html.escape(notes[k])}</div>' if notes.get(k) else ""
+                              for k in CONTROL_NOTES}
         for key, pane in self.notes.items():
-            text = f'<div class="rv-ctl-note">{html.escape(notes.get(key, ""))}</div>' if notes.get(key) else ""
-            if pane.object != text:
-                pane.object = text
+            if pane.object != texts[key]:
+                pane.object = texts[key]
+        for card in self.cards:
+            shown = {k: texts[k] for k in card.note_keys}
+            if shown != card.notes:
+                card.notes = shown
 
     def __panel__(self):
         return pn.Column(*self.notes.values(), sizing_mode="stretch_width")

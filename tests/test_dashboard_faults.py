@@ -29,21 +29,31 @@ def model(widget):
     return m
 
 
+def group_model(dash, key):
+    """The control card showing control ``key`` and the data model of its page element."""
+    group = dash.control_cards[key]
+    (m, _), = group._models.values()
+    return group, m.data
+
+
 def test_v_y0_out_of_range_says_km_h_and_snaps_back(dash):
-    w = dash.widgets["lateral_speed"]
+    group, data = group_model(dash, "lateral_speed")
     held_ms = dash.scenario.lateral_speed
-    held = w.value
-    w._process_events({"value": 500.0})
+    held = group.values["lateral_speed"]
+    revision = data.revision
+    group.receive("lateral_speed", 500.0)
     assert "V_y0 must lie in [0, 60] km/h (got 500 km/h)" in message(dash)
     assert "16.66" not in message(dash) and "138.8" not in message(dash)  # no m/s under a km/h label
     assert dash.scenario.lateral_speed == held_ms
-    assert w.value == held and model(w).value == held  # the page's slider is sent the held value
+    # the page is answered with the held value (its box and slider snap back)
+    assert data.values["lateral_speed"] == held and data.revision == revision + 1
     # the next accepted value clears it, also when it equals the held one
-    w._process_events({"value": held})
+    group.receive("lateral_speed", held)
     assert message(dash) == ""
-    w._process_events({"value": 500.0})
-    w._process_events({"value": 30.0})
+    group.receive("lateral_speed", 500.0)
+    group.receive("lateral_speed", 30.0)
     assert message(dash) == "" and math.isclose(to_kmh(dash.scenario.lateral_speed), 30.0, rel_tol=1e-12)
+    assert data.values["lateral_speed"] == 30.0
 
 
 @pytest.mark.parametrize("key, value, expected", [
@@ -67,11 +77,14 @@ def test_every_number_control_refuses_in_its_unit(dash, key, value, expected):
                                          ("variant", "0"), ("variant", True)])
 def test_option_index_that_does_not_exist(dash, key, active):
     w = dash.widgets[key]
+    card, data = group_model(dash, key)
     before = w.value
-    w._process_events({"active": active})  # no IndexError, and -1 does not pick the last option
+    card.receive(key, active)  # no IndexError, and -1 does not pick the last option
     assert "no option number" in message(dash)
     assert w.value == before
-    assert model(w).active == w.values.index(before)  # the page is sent the held choice
+    assert data.values[key] == w.values.index(before)  # the page is sent the held choice
+    w._process_events({"active": active})  # the widget's own client path (a notebook cell shows it) refuses it too
+    assert "no option number" in message(dash) and w.value == before
 
 
 def test_unknown_preset_and_tab(dash):
@@ -90,18 +103,34 @@ def test_next_valid_move_works_after_a_refusal(dash):
 
 @pytest.mark.parametrize("value", [None, "abc", [1, 2]])
 def test_document_patch_bokeh_refuses_gives_a_message(dash, value, caplog):
-    """What the page sends as a PATCH-DOC: Bokeh's validation of Slider.value refuses it."""
-    w = dash.widgets["lateral_speed"]
-    m = model(w)
+    """What a modified page can send as a PATCH-DOC: Bokeh's validation of the tab bar's index refuses it."""
+    tabs = dash.tabs
+    m = model(tabs)
     sent = []
     dash.doc.on_change(lambda e: sent.append((getattr(e, "model", None), getattr(e, "attr", None),
                                               getattr(e, "new", None))))
     with caplog.at_level(logging.WARNING):
-        dash.doc.apply_json_patch({"events": [{"kind": "ModelChanged", "model": {"id": m.id}, "attr": "value",
+        dash.doc.apply_json_patch({"events": [{"kind": "ModelChanged", "model": {"id": m.id}, "attr": "active",
                                                "new": value}]})
-    assert "V_y0 must be a number in km/h" in message(dash)
-    assert (m, "value", w.value) in sent  # the page's slider is told the held value again
+    assert "Tab: no option number" in message(dash)
+    assert (m, "active", tabs.active) in sent  # the page's tab bar is told the held tab again
     assert not any(r.exc_info for r in caplog.records)  # a one-line warning, no traceback
+
+
+@pytest.mark.parametrize("value", [None, "abc", [1, 2], 500.0])
+def test_a_patch_of_a_control_cards_values_goes_through_the_checks(dash, value, caplog):
+    """A modified page may patch a control card's ``values`` instead of sending a message: the same
+    check and message, the held value sent back, no traceback."""
+    group, data = group_model(dash, "lateral_speed")
+    held_ms, held = dash.scenario.lateral_speed, dict(group.values)
+    revision = data.revision
+    with caplog.at_level(logging.WARNING):
+        dash.doc.apply_json_patch({"events": [{"kind": "ModelChanged", "model": {"id": data.id}, "attr": "values",
+                                               "new": {**held, "lateral_speed": value}}]})
+    assert "V_y0 must" in message(dash) and "km/h" in message(dash)
+    assert dash.scenario.lateral_speed == held_ms
+    assert dict(data.values) == held and data.revision == revision + 1
+    assert not any(r.exc_info for r in caplog.records)
 
 
 def test_a_killed_browser_is_one_quiet_line(caplog):
@@ -135,16 +164,16 @@ def test_an_unknown_patch_event_kind_and_a_deeply_nested_value_are_refused_quiet
 
     A websocket message nested deeper than Python's JSON decoder takes fails in Bokeh's protocol layer,
     before the document sees it; that is Bokeh's to answer (it closes the connection)."""
-    slider = model(dash.widgets["lateral_speed"])
+    select = model(dash.widgets["preset"])
     deep = 0.0
     for _ in range(50_000):
         deep = [deep]
-    held = slider.value
+    held = select.value
     with caplog.at_level(logging.WARNING):
         dash.doc.apply_json_patch({"events": [{"kind": "Bogus"}]})
-        dash.doc.apply_json_patch({"events": [{"kind": "ModelChanged", "model": {"id": slider.id}, "attr": "value",
+        dash.doc.apply_json_patch({"events": [{"kind": "ModelChanged", "model": {"id": select.id}, "attr": "value",
                                                "new": deep}]})
-    assert slider.value == held
+    assert select.value == held
     assert sum("refused a client patch" in r.getMessage() for r in caplog.records) == 2
 
 
@@ -170,13 +199,6 @@ def test_a_control_value_of_the_wrong_kind_gets_a_message(dash, key, events, exp
     assert w.value == before
 
 
-def _widget_of_class(dash, css_class):
-    import panel as pn
-
-    return next(w for w in dash.tabs.select(pn.widgets.Widget) + dash.__panel__().select(pn.widgets.Widget)
-                if css_class in (w.css_classes or []))
-
-
 @pytest.mark.parametrize("css_class, value, expected", [
     ("rv-w-u-mass_sigma", 1e308, "Mass m: σ must lie in [0, 20] % of m (got 1e+308 % of m)"),
     ("rv-w-u-track_sigma", float("nan"), "Track T: σ must be a finite number in mm (got nan)"),
@@ -185,29 +207,34 @@ def _widget_of_class(dash, css_class):
     ("rv-w-u-component", "no such option", "§2.2 band component must be one of"),
 ])
 def test_the_uncertainty_controls_refuse_in_their_unit(dash, css_class, value, expected):
-    """The Uncertainty tab's spreads and counts (no declaration of their own) answer like the sidebar's."""
+    """The Uncertainty tab's spreads and counts (no declaration of their own) answer like the sidebar's, as the
+    page sends them (its card's message) and through the widget that holds each (a notebook cell may show it)."""
     from dashboards.dashboard_common import UNCERTAINTY_TAB
 
     dash.tabs.active = UNCERTAINTY_TAB
-    w = _widget_of_class(dash, css_class)
+    card, key = dash.uncertainty_view._controls, css_class[len("rv-w-"):]
+    w = card.widgets[key]
     held = w.value
+    card.receive(key, value)
+    assert expected in html.unescape(message(dash))
+    assert w.value == held and card.values[key] == held
+    dash.input_guard._set("")
     w._process_events({"value": value})
     assert expected in html.unescape(message(dash))
     assert w.value == held
 
 
-def test_an_editable_range_boxes_refuse_beyond_the_fixed_ends(dash):
-    import panel as pn
-
+def test_a_range_beyond_the_fixed_ends_is_refused(dash):
     from dashboards.dashboard_common import UNCERTAINTY_TAB
 
     dash.tabs.active = UNCERTAINTY_TAB
-    k1_range = _widget_of_class(dash, "rv-w-u-k1_range")
-    box = next(w for w in k1_range._composite.select(pn.widgets.FloatInput))
-    held = k1_range.value
-    box._process_events({"value": 1e308})
+    card = dash.uncertainty_view._controls
+    held = card.widgets["u-k1_range"].value
+    card.receive("u-k1_range", [0.3, 1e308])
     assert "Inertia coefficient k₁: uniform range must lie in [0.05, 2] (got 1e+308)" in html.unescape(message(dash))
-    assert k1_range.value == held
+    assert card.widgets["u-k1_range"].value == held and tuple(card.values["u-k1_range"]) == tuple(held)
+    card.receive("u-k1_range", [0.3, 0.7])  # inside the ends: taken (a list, as JSON sends it)
+    assert message(dash) == "" and dash.uncertainty_view.k1_range == (0.3, 0.7)
 
 
 @pytest.mark.parametrize("value, expected", [("", "the file is empty (0 bytes)"),
