@@ -34,7 +34,8 @@ import warnings
 
 __all__ = ["TESTED", "version_tuple", "in_range", "hook_enabled",
            "wrap_process_events", "widget_models", "widget_properties", "mark_own_change", "guard_json_patches",
-           "bokeh_property_lookups", "replace_attribute", "install_init_params", "uninstall_init_params",
+           "bokeh_property_lookups", "replace_attribute", "install_init_params", "init_params_installed",
+           "uninstall_init_params",
            "panel_dist", "wrap_notebook_diff",
            "process_wide_config", "set_process_wide_config", "arrived_request", "listening_port",
            "tornado_application"]
@@ -205,6 +206,11 @@ def install_init_params():
     _panel_init_params.append(Syncable.__dict__["_init_params"])
     Syncable._init_params = _init_params_one_pass
     return True
+
+
+def init_params_installed():
+    """True while :func:`install_init_params` replaces Panel's own ``Syncable._init_params``."""
+    return bool(_panel_init_params)
 
 
 def uninstall_init_params():

@@ -7,6 +7,7 @@ Chromium with the flags the workplace requires and a fresh user-data dir per tes
 from __future__ import annotations
 
 import os
+from contextlib import contextmanager
 from pathlib import Path
 
 import pytest
@@ -79,6 +80,45 @@ def server(tmp_path_factory):
         stop_server(proc)
 
 
+def pytest_collection_finish(session):
+    """Tune the garbage collector of a test process once its tests are collected, as a serving process does.
+
+    What is alive now (the imported modules, classes and caches) moves to the collector's permanent
+    generation, and a young collection comes after 10,000 net allocations instead of 700
+    (:func:`dashboards.serving.prepare_for_sessions`): a full collection then walks only what the tests
+    made, not every module of Panel, Bokeh, SymPy and MuJoCo again. No test depends on when the collector
+    runs; ``ROLLOVER_GC_TUNING=0`` keeps Python's defaults.
+    """
+    import gc
+
+    from dashboards.serving import GC_THRESHOLDS, GC_TUNING_ENV
+
+    if os.environ.get(GC_TUNING_ENV, "1") == "0":
+        return
+    gc.collect()
+    gc.freeze()
+    gc.set_threshold(*GC_THRESHOLDS)
+
+
+@contextmanager
+def _cheaper_model_defaults():
+    """Bokeh's per-class property defaults memoised and Panel's first model properties in one pass, for a
+    ``with`` block only: what a served session builds with (:func:`dashboards.serving.cheaper_sessions`,
+    minus skipping Bokeh's developer checks, which the tests keep on). Both give Bokeh's and Panel's own
+    answers (tests/test_bokeh_defaults.py, tests/test_panel_compat.py); outside the block every test sees
+    Bokeh and Panel as shipped."""
+    from dashboards import bokeh_defaults, panel_compat
+
+    one_pass_was = panel_compat.init_params_installed()
+    with bokeh_defaults.cached_defaults():
+        panel_compat.install_init_params()
+        try:
+            yield
+        finally:
+            if not one_pass_was:
+                panel_compat.uninstall_init_params()
+
+
 @pytest.fixture
 def dash(request):
     """A new dashboard as a notebook builds it (every tab at once), one per test.
@@ -86,6 +126,9 @@ def dash(request):
     A test module or test may ask for ``@pytest.mark.dashboard(n_durations=N)`` (fewer impact durations:
     cheaper curves) and/or ``document=True``: the dashboard placed in a Bokeh document (``dash.doc``)
     with its input guard installed on it, as a served page has it.
+
+    The build (not the test) memoises Bokeh's property defaults as a served session does
+    (:func:`_cheaper_model_defaults`): a third less CPU per dashboard, the same models.
     """
     from dashboards import create_dashboard
     from rollover import Scenario
@@ -97,14 +140,15 @@ def dash(request):
     if unknown:
         raise TypeError(f"pytest.mark.dashboard: unknown option(s) {sorted(unknown)}")
     scenario = Scenario(n_durations=options["n_durations"]) if "n_durations" in options else None
-    d = create_dashboard(scenario=scenario)
-    if options.get("document"):
-        from bokeh.document import Document
+    with _cheaper_model_defaults():
+        d = create_dashboard(scenario=scenario)
+        if options.get("document"):
+            from bokeh.document import Document
 
-        doc = Document()
-        doc.add_root(d.__panel__().get_root(doc))
-        d.input_guard.install_document(doc)
-        d.doc = doc
+            doc = Document()
+            doc.add_root(d.__panel__().get_root(doc))
+            d.input_guard.install_document(doc)
+            d.doc = doc
     return d
 
 

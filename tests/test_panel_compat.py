@@ -134,11 +134,11 @@ def test_init_params_install_and_uninstall():
         for install in (False, True):
             if install:
                 assert compat.install_init_params() is True and compat.install_init_params() is True
-                assert Syncable._init_params is compat._init_params_one_pass
+                assert Syncable._init_params is compat._init_params_one_pass and compat.init_params_installed()
             doc = Document()
             pn.Column(*_panel_objects()).get_root(doc)
             docs.append(sorted(type(m).__name__ for m in doc.models))
     finally:
         compat.uninstall_init_params()
-    assert Syncable.__dict__["_init_params"] is panels
+    assert Syncable.__dict__["_init_params"] is panels and not compat.init_params_installed()
     assert docs[0] == docs[1]
