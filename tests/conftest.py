@@ -6,6 +6,7 @@ Chromium with the flags the workplace requires and a fresh user-data dir per tes
 """
 from __future__ import annotations
 
+import inspect
 import os
 from contextlib import contextmanager
 from pathlib import Path
@@ -78,6 +79,26 @@ def server(tmp_path_factory):
         yield base, log
     finally:
         stop_server(proc)
+
+
+@pytest.hookimpl(optionalhook=True)
+def pytest_xdist_make_scheduler(config, log):
+    """``--dist loadgroup`` (scripts/test.sh): the tests of one ``xdist_group`` on one worker, and every other
+    test with the rest of its file, as ``--dist loadfile`` keeps them (a file's module fixtures built once).
+
+    xdist's own loadgroup spreads the ungrouped tests one by one, which would build each module fixture
+    (servers, reports, installs) once per worker.
+    """
+    if config.getvalue("dist") != "loadgroup":
+        return None
+    from xdist.scheduler import LoadGroupScheduling
+
+    class FilesAndGroups(LoadGroupScheduling):
+        def _split_scope(self, nodeid):
+            scope = super()._split_scope(nodeid)  # the group's name, or the node id itself
+            return nodeid.split("::", 1)[0] if scope == nodeid else scope
+
+    return FilesAndGroups(config, log)
 
 
 def pytest_collection_finish(session):
@@ -192,3 +213,40 @@ def axe_path():
         pytest.skip(f"axe-core not installed at {AXE} (bash scripts/test.sh installs it: npm install --prefix "
                     ".cache/axe axe-core@4)")
     return str(AXE)
+
+
+# ---- MuJoCo runs shared by the tests that check the same vehicle at the same speeds -----------------
+@pytest.fixture(scope="session")
+def _engine_runs():
+    return {}
+
+
+@pytest.fixture
+def shared_engine_runs(_engine_runs, monkeypatch):
+    """The engine checks of this test (:func:`rollover.engine.engine_check`, its bisection) reuse every MuJoCo
+    run an earlier such test of this process made with the same arguments, and keep theirs for later ones.
+
+    A run is a deterministic function of its arguments (vehicle, speed, settings, stop rule), so a test gets
+    the very run it would have made. The tests that check the paper coach through the command line, the
+    dashboard's button and the library share their runs this way when they run in one process: mark them
+    ``@pytest.mark.xdist_group("paper_coach_engine")``, which ``scripts/test.sh`` (``--dist loadgroup``)
+    keeps on one worker.
+    """
+    pytest.importorskip("mujoco")
+    from rollover.engine import critical
+    from rollover.engine.settings import EngineSettings
+
+    simulate = critical.simulate_engine
+    signature = inspect.signature(simulate)
+
+    def simulate_once(*args, **kwargs):
+        bound = signature.bind(*args, **kwargs)  # the same run, whether given by position or by name
+        bound.apply_defaults()
+        arguments = dict(bound.arguments, settings=bound.arguments["settings"] or EngineSettings())
+        key = tuple(sorted(arguments.items()))
+        if key not in _engine_runs:
+            _engine_runs[key] = simulate(*args, **kwargs)
+        return _engine_runs[key]
+
+    monkeypatch.setattr(critical, "simulate_engine", simulate_once)
+    return _engine_runs

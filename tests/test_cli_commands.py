@@ -370,7 +370,8 @@ def test_engine_check_bad_options(argv, needle, fake_engine, capsys):
     one_line_error(capsys, needle)
 
 
-def test_engine_check_real_run_on_the_paper_coach():
+@pytest.mark.xdist_group("paper_coach_engine")
+def test_engine_check_real_run_on_the_paper_coach(shared_engine_runs):
     """One real MuJoCo run (~5 s): the JSON shape, and the engine within 1 % (CVS) and 2 % (V2) of ours."""
     pytest.importorskip("mujoco")
     from rollover.rollover_180 import critical_velocity_180

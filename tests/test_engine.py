@@ -192,8 +192,15 @@ CASES = ([("paper", PAPER, h) for h in (0.0, 0.05, 0.15)]
          + [(f"random{i}", c, (0.0, 0.05, 0.15)[i % 3]) for i, c in enumerate(random_coaches(6))])
 
 
-@pytest.mark.parametrize("name,coach,trip_height", CASES, ids=[f"{n}-h{h}" for n, _, h in CASES])
-def test_engine_critical_speeds_agree_with_ours(engine, name, coach, trip_height):
+# the paper coach at h = 0 is the vehicle of the command line's and the dashboard's real engine checks: its
+# runs are shared with theirs on one worker (conftest.shared_engine_runs)
+PARAMS = [pytest.param(n, c, h, id=f"{n}-h{h}",
+                       marks=[pytest.mark.xdist_group("paper_coach_engine")] if (n, h) == ("paper", 0.0) else [])
+          for n, c, h in CASES]
+
+
+@pytest.mark.parametrize("name,coach,trip_height", PARAMS)
+def test_engine_critical_speeds_agree_with_ours(engine, name, coach, trip_height, shared_engine_runs):
     """CVS within 1 %, V2 within 2 % (measured over 33 cases in docs/engine.md)."""
     c = Coach(**{k: getattr(coach, k) for k in ("mass", "track", "cg_height", "roll_inertia", "k1", "inertia_source",
                                                 "body_height", "g")}, trip_height=trip_height)

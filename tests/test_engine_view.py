@@ -101,7 +101,8 @@ def test_report_includes_the_engine_result(default_report):
 
 
 @pytest.mark.skipif(not EV.mujoco_available(), reason="needs the [engine] extra (mujoco)")
-def test_real_engine_run_on_the_paper_coach():
+@pytest.mark.xdist_group("paper_coach_engine")
+def test_real_engine_run_on_the_paper_coach(shared_engine_runs):
     view = EngineCheckView(scenario=Scenario())
     view.run()
     assert view.wait(180)
