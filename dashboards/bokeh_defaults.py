@@ -38,7 +38,8 @@ Scope:
   (``rollover serve``, the run script) before it serves, ``app.py`` at the first session of ``panel serve app.py``.
   ``ROLLOVER_BOKEH_DEFAULTS_CACHE=0`` keeps Bokeh as it is.
 - A notebook or a report export does not install it: it changes Bokeh for the whole process, and
-  there it would save little.
+  there it would save little. The tests install it only while their ``dash`` fixture builds a dashboard
+  (:func:`cached_defaults`, tests/conftest.py).
 """
 from __future__ import annotations
 

@@ -199,7 +199,8 @@ def tune_serving_process(build=None):
     Called by :func:`serve_dashboard` before it serves, and by ``app.py`` (:func:`dashboards.app_guard.servable_app`)
     at the first session of a ``panel serve app.py`` process, so that both serving paths build a session
     for the same CPU. Each step changes Bokeh or Python for the whole process, which is only right in a
-    process that serves: never in a notebook, a report export or the tests.
+    process that serves: never in a notebook, a report export or the tests (the tests tune the collector
+    alike and memoise Bokeh's defaults only while the ``dash`` fixture builds: tests/conftest.py).
     """
     global _process_tuned
     if _process_tuned:
