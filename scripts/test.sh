@@ -38,7 +38,9 @@ fi
 # The suite runs in two passes: the non-browser tests spread over ROLLOVER_TEST_WORKERS processes
 # (pytest-xdist, default 2; each test file stays in one process, so its module fixtures are built once,
 # and the tests of one xdist_group mark share a process: tests/conftest.py's scheduler), then the browser
-# tests in one process (they share one Chromium and their timings need the machine).
+# tests in one process (they share one Chromium and their timings need the machine). The files go out in
+# collection order (--no-loadscope-reorder): xdist's most-tests-first would leave the slow files with few
+# tests (the notebook, the installs) to the end and one worker idle while the other finishes them.
 # A marker expression given with -m EXPR narrows both passes; a pass that selects no test is skipped.
 workers=${ROLLOVER_TEST_WORKERS:-2}
 args=() marker=""
@@ -63,7 +65,7 @@ run_pass() {  # run_pass NAME MARKER [PYTEST OPTIONS...]; sets $selected when th
 }
 
 status=0 selected=0 xdist=()
-[ "$workers" != 0 ] && xdist=(-n "$workers" --dist loadgroup)
+[ "$workers" != 0 ] && xdist=(-n "$workers" --dist loadgroup --no-loadscope-reorder)
 run_pass non-browser "$(both "not browser")" ${xdist[@]+"${xdist[@]}"} || status=$?
 run_pass browser "$(both browser)" || status=$?
 [ "$status" -eq 0 ] && [ "$selected" -eq 0 ] && status=5  # neither pass selected a test

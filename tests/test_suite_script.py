@@ -58,18 +58,18 @@ def _run(checkout, *args, **status):
 def test_the_whole_suite_is_two_passes_with_the_arguments_in_both(checkout):
     proc, calls = _run(checkout, "-q", "-p", "no:cacheprovider")  # what .ci/run passes
     assert proc.returncode == 0, proc.stderr
-    assert calls == ["-m pytest -m not browser -n 2 --dist loadgroup -q -p no:cacheprovider",
+    assert calls == ["-m pytest -m not browser -n 2 --dist loadgroup --no-loadscope-reorder -q -p no:cacheprovider",
                      "-m pytest -m browser -q -p no:cacheprovider"]
 
 
 def test_a_marker_expression_narrows_both_passes_and_an_empty_pass_is_skipped(checkout):
     proc, calls = _run(checkout, "-m", "not browser", "-x", browser=5)  # 5: pytest selected no test
     assert proc.returncode == 0, proc.stderr
-    assert calls == ["-m pytest -m (not browser) and not browser -n 2 --dist loadgroup -x",
+    assert calls == ["-m pytest -m (not browser) and not browser -n 2 --dist loadgroup --no-loadscope-reorder -x",
                      "-m pytest -m (not browser) and browser -x"]
     assert "(none selected)" in proc.stdout
     _, calls = _run(checkout, "-mslow")
-    assert calls[-2:] == ["-m pytest -m (slow) and not browser -n 2 --dist loadgroup",
+    assert calls[-2:] == ["-m pytest -m (slow) and not browser -n 2 --dist loadgroup --no-loadscope-reorder",
                           "-m pytest -m (slow) and browser"]
 
 
