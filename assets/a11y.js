@@ -11,7 +11,6 @@
 
   // from the CustomJS's args (dashboards.accessibility.slider_keys): a Map or a plain object
   const steps_of = typeof keyboard_steps !== "undefined" ? keyboard_steps : null
-  const box_names_of = typeof box_names !== "undefined" ? box_names : null
   function lookup(table, key) {
     if (table == null) { return null }
     const v = table instanceof Map ? table.get(key) : table[key]
@@ -82,8 +81,7 @@
     },
     spinner(view) {
       const root = view.shadow_el || view.el
-      const box = (view.model.css_classes || []).find((c) => lookup(box_names_of, c) != null)
-      const t = box != null ? lookup(box_names_of, box) : (title_of(view) || "value")
+      const t = title_of(view) || "value"
       for (const b of root.querySelectorAll("button")) {
         const up = /up/.test(b.className)
         name_el(b, `${up ? "Increase" : "Decrease"} ${t}`)

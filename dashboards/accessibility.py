@@ -52,27 +52,25 @@ NARROW_CSS = "@media (max-width: 900px) { :host { min-width: 0 !important; max-w
 
 
 def slider_keys(table=PARAMETERS):
-    """What :data:`A11Y_JS` needs of each slider, by its CSS class (``rv-w-<name>``): ``steps``, one arrow
-    key's step in the display unit (:attr:`~rollover.parameters.Parameter.keyboard_step`), and ``boxes``,
-    the accessible name of its typed-value box (``rv-w-<name>-box``)."""
-    sliders = [p for p in table if p.control == "slider"]
-    return ({f"rv-w-{p.name}": p.keyboard_step for p in sliders},
-            {f"rv-w-{p.name}-box": f"{p.display_label}, typed value" for p in sliders})
+    """One arrow key's step of each declared slider in its display unit
+    (:attr:`~rollover.parameters.Parameter.keyboard_step`), by the CSS class of its Panel slider
+    (``rv-w-<name>``): what :data:`A11Y_JS` gives such a slider wherever it is shown (a notebook cell shows
+    the dashboard's sliders; the sidebar's own cards step their native inputs themselves,
+    :mod:`dashboards.control_card`)."""
+    return {f"rv-w-{p.name}": p.keyboard_step for p in table if p.control == "slider"}
 
 
 def a11y_callback():
     """The ``CustomJS`` that runs :data:`A11Y_JS` (for ``document.js_on_event("document_ready", ...)``)."""
-    steps, boxes = slider_keys()
-    return CustomJS(args=dict(keyboard_steps=steps, box_names=boxes), code=A11Y_JS)
+    return CustomJS(args=dict(keyboard_steps=slider_keys()), code=A11Y_JS)
 
 
 class AccessibilityScript(JSComponent):
     """A zero-size component whose ``render`` runs :data:`A11Y_JS` (see :func:`notebook_script`)."""
 
     keyboard_steps = param.Dict(default={}, doc="Slider CSS class -> one arrow key's step (display unit).")
-    box_names = param.Dict(default={}, doc="Typed-value box CSS class -> its accessible name.")
     _esm = ("export function render({ model }) {\n"
-            "  const keyboard_steps = model.keyboard_steps, box_names = model.box_names\n"
+            "  const keyboard_steps = model.keyboard_steps\n"
             "  // after the cell's other views are built (this one may come first)\n"
             "  setTimeout(() => {\n" + A11Y_JS + "\n  }, 0)\n}\n")
 
@@ -82,8 +80,7 @@ def notebook_script():
     the ``document_ready`` callback of :func:`install_page` never runs: an :class:`AccessibilityScript`,
     whose ``render`` runs wherever its view is built (JupyterLab, VS Code). The script is module text in
     the model: no network."""
-    steps, boxes = slider_keys()
-    return AccessibilityScript(keyboard_steps=steps, box_names=boxes, width=0, height=0, margin=0,
+    return AccessibilityScript(keyboard_steps=slider_keys(), width=0, height=0, margin=0,
                                css_classes=["rv-a11y-script"], sizing_mode="fixed")
 
 

@@ -120,11 +120,11 @@ def test_setup_notebook_is_a_no_op_outside_ipython():
 
 def test_the_dashboard_cell_carries_the_served_pages_accessibility_script():
     """Outside a server session (a notebook cell) no document_ready callback runs: the dashboard's panel holds
-    the component that runs the same script (assets/a11y.js) with the same slider steps and box names."""
+    the component that runs the same script (assets/a11y.js) with the same slider steps."""
     from dashboards.accessibility import A11Y_JS, AccessibilityScript, slider_keys
     from dashboards.dashboard import RolloverDashboard
 
     scripts = RolloverDashboard().__panel__().select(AccessibilityScript)
     assert len(scripts) == 1
     assert A11Y_JS in scripts[0]._esm
-    assert (scripts[0].keyboard_steps, scripts[0].box_names) == slider_keys()
+    assert scripts[0].keyboard_steps == slider_keys()

@@ -17,9 +17,7 @@ SLIDER_PARAMETERS = [p for p in PARAMETERS if p.control == "slider"]
 def test_one_key_step_is_about_one_percent_of_the_slider(p):
     lo, hi = (p.to_display(b) for b in p.teaching_bounds)
     assert 0.005 <= p.keyboard_step / (hi - lo) <= 0.015
-    steps, names = slider_keys()
-    assert steps[f"rv-w-{p.name}"] == p.keyboard_step
-    assert names[f"rv-w-{p.name}-box"].startswith(p.display_label)
+    assert slider_keys()[f"rv-w-{p.name}"] == p.keyboard_step
 
 
 def test_every_slider_is_shown_by_a_card_that_follows_it_both_ways(dash):
