@@ -183,7 +183,8 @@ def updates_per_second(proc, url, clients, rounds, gap, slider_classes):
                 found = [m for m in s.document.models
                          if cls in (getattr(m, "css_classes", None) or []) and hasattr(m, "value")]
                 found += [CardValue(m.data, cls[len("rv-w-"):]) for m in s.document.models
-                          if hasattr(getattr(m, "data", None), "values") and cls[len("rv-w-"):] in m.data.values]
+                          if isinstance(getattr(getattr(m, "data", None), "values", None), dict)
+                          and cls[len("rv-w-"):] in m.data.values]
                 sliders.append(found[0] if found else None)
             if None in sliders:
                 continue
