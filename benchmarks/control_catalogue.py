@@ -208,28 +208,13 @@ def try_value(dash, doc, label, widget, prop, pname, value):
     held = getattr(widget, pname)
     models = [m for m in _models(widget) if m.document is doc]  # a hidden tab's models are not on the page
     valid_for_bokeh = all(m.lookup(prop).property.is_valid(value) for m in models if prop in m.properties())
-    handler, err = _Records(), io.StringIO()
-    loggers = [logging.getLogger(n) for n in ("", "panel", "bokeh", "param", "dashboards")]
-    saved = [(lg, lg.handlers[:], lg.propagate) for lg in loggers]
-    for lg in loggers:  # every record to the census, none to the terminal
-        lg.handlers[:] = [handler]
-        lg.propagate = False
-    raised = None
-    try:
-        with contextlib.redirect_stderr(err):
-            if valid_for_bokeh or not models:
-                widget._process_events({prop: value})
-            else:
-                doc.apply_json_patch({"events": [{"kind": "ModelChanged", "model": {"id": models[0].id},
-                                                  "attr": prop, "new": value}]})
-    except Exception as exc:  # noqa: BLE001 - what the census counts
-        raised = exc
-    finally:
-        for lg, handlers, propagate in saved:
-            lg.handlers[:] = handlers
-            lg.propagate = propagate
-    if raised is not None or "Traceback" in err.getvalue() or any(r.exc_info for r in handler.records):
-        return "traceback", f"{type(raised).__name__ if raised else 'logged'}: {raised or err.getvalue()[-200:]}"
+    if valid_for_bokeh or not models:
+        failure = _captured(lambda: widget._process_events({prop: value}))
+    else:
+        failure = _captured(lambda: doc.apply_json_patch({"events": [{"kind": "ModelChanged", "model": {
+            "id": models[0].id}, "attr": prop, "new": value}]}))
+    if failure:
+        return "traceback", failure
     now = getattr(widget, pname)
     moved = not _same(now, held)
     expected = compat.widget_properties(widget, {pname: now}).get(prop, None)
@@ -251,19 +236,19 @@ def _outcome(dash, label, moved, back):
     return ("clear" if names_it and not moved and back else "unclear"), message
 
 
-def _try_card_control(dash, doc, label, control, value):
-    """:func:`try_value` for a control of a control card: the page's message, then the held value shown again."""
-    held = control.value
+def _captured(send):
+    """Run ``send()`` with every log record and stderr captured: what went wrong as a traceback would show it
+    (an exception, a logged traceback), or "" when nothing did."""
     handler, err = _Records(), io.StringIO()
     loggers = [logging.getLogger(n) for n in ("", "panel", "bokeh", "param", "dashboards")]
     saved = [(lg, lg.handlers[:], lg.propagate) for lg in loggers]
-    for lg in loggers:
+    for lg in loggers:  # every record to the census, none to the terminal
         lg.handlers[:] = [handler]
         lg.propagate = False
     raised = None
     try:
         with contextlib.redirect_stderr(err):
-            control.card.receive(control.key, value)
+            send()
     except Exception as exc:  # noqa: BLE001 - what the census counts
         raised = exc
     finally:
@@ -271,7 +256,16 @@ def _try_card_control(dash, doc, label, control, value):
             lg.handlers[:] = handlers
             lg.propagate = propagate
     if raised is not None or "Traceback" in err.getvalue() or any(r.exc_info for r in handler.records):
-        return "traceback", f"{type(raised).__name__ if raised else 'logged'}: {raised or err.getvalue()[-200:]}"
+        return f"{type(raised).__name__ if raised else 'logged'}: {raised or err.getvalue()[-200:]}"
+    return ""
+
+
+def _try_card_control(dash, doc, label, control, value):
+    """:func:`try_value` for a control of a control card: the page's message, then the held value shown again."""
+    held = control.value
+    failure = _captured(lambda: control.card.receive(control.key, value))
+    if failure:
+        return "traceback", failure
     moved = not _same(control.value, held)
     back = all(_same(v, control.value) for v in control.page_values(doc))
     return _outcome(dash, label, moved, back)
