@@ -493,11 +493,13 @@ def test_served_first_document_stays_small(monkeypatch):
     ~35 (a bare Plot without axes or tools, its sources sharing one policy and one filter), the five
     suspension and tyre sliders of the tilt table and their card ~8, the typed-value box beside each of
     the 15 sliders and the row holding the two 30, the About & glossary disclosure 1 (256); the k–Δt
-    figure's no-force bands of every status one renderer, not one per status: 236."""
+    figure's no-force bands of every status one renderer, not one per status: 236; each sidebar card of controls
+    one page element of native inputs (dashboards.control_card), where its sliders, boxes, rows, notes, labels,
+    choices and card were about a dozen models each: 166."""
     from bokeh.models import CheckboxGroup, GlyphRenderer, Plot
 
     d, doc = _served_first_document(monkeypatch)
-    assert len(doc.models) <= 236
+    assert len(doc.models) <= 166
     plots = [m for m in doc.models if isinstance(m, Plot)]
     assert sorted(p.name for p in plots) == ["cross_section", "obstacle_vy0"]  # no legend figure beside the plot
     fig = d.figures["obstacle_vy0"]
