@@ -18,10 +18,14 @@ from dashboards.testing import free_port, panel_serve_command, stop_server, wait
 CHROMIUM = os.environ.get("ROLLOVER_CHROMIUM", "/usr/bin/chromium")
 CHROMIUM_ARGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
                  "--disable-background-networking", "--disable-component-update", "--disable-sync"]
-SET_SLIDER_JS = """([cls, value]) => {
-  const m = [...Bokeh.documents[0].all_models].find(m => m.css_classes && m.css_classes.includes(cls));
-  m.value = value;
+# the V_y0 control of the sidebar's cards (dashboards.control_card: as its input would send it)
+SET_SLIDER_JS = """([key, value]) => {
+  const shown = ((window.__rollover_controls || {})[key] || []).filter(c => c.el.isConnected);
+  shown[shown.length - 1].set(value);
 }"""
+READY_JS = ("() => window.Bokeh && Bokeh.documents.length > 0 && "
+            "Bokeh.documents[0].get_model_by_name('obstacle_vy0:current') != null && "
+            "((window.__rollover_controls || {}).lateral_speed || []).some(c => c.el.isConnected)")
 
 
 def main(argv=None):
@@ -44,15 +48,16 @@ def main(argv=None):
             browser = pw.chromium.launch(executable_path=CHROMIUM, headless=True, args=CHROMIUM_ARGS)
             page = browser.new_page(viewport={"width": args.width, "height": args.height})
             page.goto(url)
-            page.wait_for_function("() => window.Bokeh && Bokeh.documents.length > 0 && "
-                                   "Bokeh.documents[0].get_model_by_name('obstacle_vy0:current') != null",
-                                   timeout=60000)
-            page.evaluate(SET_SLIDER_JS, ["rv-w-lateral_speed", args.vy0])
+            page.wait_for_function(READY_JS, timeout=60000)
+            page.evaluate(SET_SLIDER_JS, ["lateral_speed", args.vy0])
             if args.tab:
                 page.locator(".bk-tab", has_text=args.tab).first.click()
             page.wait_for_timeout(1500)
-            Path(args.output).parent.mkdir(parents=True, exist_ok=True)
-            page.screenshot(path=args.output, full_page=False)
+            out = Path(args.output)
+            out.parent.mkdir(parents=True, exist_ok=True)
+            partial = out.with_name(f".{out.name}.partial.png")  # written whole, then renamed over the old one
+            page.screenshot(path=str(partial), full_page=False)
+            os.replace(partial, out)
             browser.close()
     finally:
         stop_server(server)
