@@ -15,7 +15,7 @@ from collections import OrderedDict
 
 import numpy as np
 
-from rollover import CRITICAL, OUTSIDE_MODEL, STATUS_REASONS, from_kmh, paper, to_kmh
+from rollover import CRITICAL, OUTSIDE_MODEL, STATUS_REASONS, Coach, from_kmh, paper, to_kmh
 from rollover.geometry import static_stability_factor
 from rollover.domain import VALUE_STATUSES
 from rollover.notes import (HP_FAMILY_NOTE, coincidence_note, curve_note, events_note, no_v2_note, number,
@@ -28,11 +28,17 @@ from rollover.two_vehicle_impact import two_vehicle_zero_moment_force
 __all__ = [
     "obstacle_vy0_data", "obstacle_hg_data", "two_vehicle_data", "two_vehicle_hp_data", "v2_vs_h_data",
     "motion_data", "critical_speed_data", "critical_speed_rows", "outcome_now", "verdict_data",
-    "status_bands", "curve_notes", "FAMILY_COLORS", "CURRENT_COLOR",
+    "status_bands", "curve_notes", "coach_copy", "FAMILY_COLORS", "CURRENT_COLOR",
 ]
 
 FAMILY_COLORS = ("#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd")
 CURRENT_COLOR = "#111111"
+
+
+def coach_copy(coach):
+    """A new :class:`~rollover.Coach` with ``coach``'s values (not its name): what a background job computes
+    with, so that later edits of the session's own coach do not reach it."""
+    return Coach(**{k: v for k, v in coach.param.values().items() if k != "name"})
 
 
 # ---- domain bands and notes ----------------------------------------------------------------------

@@ -23,9 +23,10 @@ import panel as pn
 import param
 from panel.io.state import set_curdoc
 
-from rollover import Coach, Scenario, to_kmh
+from rollover import Scenario, to_kmh
 from rollover.scenario import COACH_PARAMETERS
 
+from .data import coach_copy
 from .tables import html_text
 
 __all__ = ["EngineCheckView", "engine_check_html", "mujoco_available", "run_engine_check", "EPSILON"]
@@ -118,10 +119,6 @@ def engine_check_html(result, *, stale=False):
             f'{result.get("run_time_s", math.nan):.1f} s.</p></div>')
 
 
-def _coach_copy(coach):
-    return Coach(**{k: v for k, v in coach.param.values().items() if k != "name"})
-
-
 def _signature(coach):
     return tuple(getattr(coach, k) for k in COACH_PARAMETERS)
 
@@ -175,7 +172,7 @@ class EngineCheckView(pn.viewable.Viewer):
         if not mujoco_available():
             self._apply(status="missing", stage=_MISSING)
             return None
-        coach = _coach_copy(self.scenario.coach)
+        coach = coach_copy(self.scenario.coach)
         signature = _signature(self.scenario.coach)
         doc = pn.state.curdoc if (pn.state.curdoc is not None and pn.state.curdoc.session_context) else None
         self._done.clear()

@@ -37,7 +37,7 @@ import numpy as np
 import panel as pn
 import param
 
-from rollover import Coach, Scenario
+from rollover import Scenario
 from rollover.parameters import by_name
 from rollover.uncertainty import defaults
 from rollover.uncertainty import (DEFAULT_SPREADS, InputUncertainty, Normal, Spread, Uniform, default_uncertainty,
@@ -45,6 +45,7 @@ from rollover.uncertainty import (DEFAULT_SPREADS, InputUncertainty, Normal, Spr
 
 from .control_card import ControlCard
 from .scheduler import TEXT_DELAY_MS
+from .data import coach_copy
 from .tables import html_text
 from .uncertainty_charts import band_plot, elasticity_chart, sensitivity_chart, speed_histogram
 from .uncertainty_data import empty_data, plot_data, spreads_table_html, summary_html
@@ -348,7 +349,7 @@ class UncertaintyView(pn.viewable.Viewer):
         """Everything the analysis reads, copied on the session's thread (the worker never reads params)."""
         s = self.scenario
         lo, hi = sorted((s.duration_min, s.duration_max))
-        return dict(key=self._speeds_key(), coach=_coach_copy(s.coach), uncertainty=self.uncertainty(),
+        return dict(key=self._speeds_key(), coach=coach_copy(s.coach), uncertainty=self.uncertainty(),
                     n_samples=self.n_samples, n_v2=self.n_v2, n_sobol_v2=self.n_sobol_v2, seed=self.seed,
                     impact=dict(lateral_speed=s.lateral_speed, variant=s.variant, friction=s.friction,
                                 component=self.component, durations=np.geomspace(lo, hi, 60)),
@@ -440,7 +441,7 @@ class UncertaintyView(pn.viewable.Viewer):
             if p["spreads"].object != text:
                 p["spreads"].object = text
             if self._controls is not None:
-                notes = {f"basis_{name}": self._basis_text(name) for name in self._SPREADS}
+                notes = self._basis_notes()
                 if notes != self._controls.notes:
                     self._controls.notes = notes
 
@@ -461,6 +462,9 @@ class UncertaintyView(pn.viewable.Viewer):
             self.update()
         else:
             self.stale = True
+
+    def _basis_notes(self):
+        return {f"basis_{name}": self._basis_text(name) for name in self._SPREADS}
 
     def _basis_text(self, name):
         key = name.rsplit("_", 1)[0]
@@ -491,9 +495,11 @@ class UncertaintyView(pn.viewable.Viewer):
         # the card keeps about its final height until its controls arrive (the figures below do not jump)
         holder = pn.Column(sizing_mode="stretch_width", min_height=CONTROLS_HEIGHT, margin=0)
 
-        def build_controls():
-            holder.objects = [self._controls_card()]
-            holder.min_height = None
+        def build_controls():  # the spreads and counts as one card of native inputs, each spread with its basis
+            card = self._controls = ControlCard("Spreads and samples", self._control_widgets(),
+                                                css_classes=["rv-u-controls"])
+            card.notes = self._basis_notes()
+            holder.objects, holder.min_height = [card], None
 
         self._in_turns([build_controls])
         return pn.Column(
@@ -522,13 +528,6 @@ class UncertaintyView(pn.viewable.Viewer):
         controls.append(("u-component", "select", pn.widgets.Select.from_param(
             self.param.component, css_classes=["rv-w-u-component"], description=self.param.component.doc), None, None))
         return controls
-
-    def _controls_card(self):
-        """The spreads and sample counts as one card of native inputs (each spread with its basis)."""
-        card = self._controls = ControlCard("Spreads and samples", self._control_widgets(),
-                                            css_classes=["rv-u-controls"])
-        card.notes = {f"basis_{name}": self._basis_text(name) for name in self._SPREADS}
-        return card
 
     def _build_figures(self):
         """The Bokeh figures (:class:`TabFigure`, sources updated in place from then on), each in a slot
@@ -589,10 +588,6 @@ def _session_document():
     """The served session's document, or None (a notebook, a script, the tests: compute in place)."""
     doc = pn.state.curdoc
     return doc if doc is not None and doc.session_context is not None else None
-
-
-def _coach_copy(coach):
-    return Coach(**{k: v for k, v in coach.param.values().items() if k != "name"})
 
 
 def _same(a, b):
