@@ -35,7 +35,7 @@ from . import panel_compat as compat
 
 __all__ = ["SLIDERS", "KmhSlider", "slider", "choice", "duration_input", "INERTIA_OPTIONS", "InputGuard",
            "number_check", "index_check", "option_check", "slider_checks", "label_name_unit", "sliders_of",
-           "declaration", "declaration_of", "sidebar_cards", "duration_check", "DURATION_ORDER",
+           "declaration", "sidebar_cards", "duration_check", "DURATION_ORDER",
            "bounded_number_check", "range_check", "upload_check", "widget_checks", "UNCHECKED_WIDGETS", "control_name"]
 
 log = logging.getLogger(__name__)
@@ -52,11 +52,6 @@ def sidebar_cards(table):
     for p in sorted((p for p in table if p.card), key=lambda p: p.card_order):
         cards.setdefault(p.card, []).append(p)
     return cards
-
-
-def declaration_of(name, table=PARAMETERS):
-    """The declaration (:class:`rollover.parameters.Parameter`) named ``name`` in ``table``."""
-    return next(p for p in table if p.name == name)
 
 
 def declaration(owner, name):

@@ -7,7 +7,7 @@ import pytest
 
 from dashboards import controls as C
 from dashboards.accessibility import slider_keys
-from rollover.parameters import PARAMETERS
+from rollover.parameters import PARAMETERS, by_name
 
 pytestmark = pytest.mark.dashboard(n_durations=20)
 SLIDER_PARAMETERS = [p for p in PARAMETERS if p.control == "slider"]
@@ -26,7 +26,7 @@ def test_every_slider_is_shown_by_a_card_that_follows_it_both_ways(dash):
     for key in C.SLIDERS:
         assert cards[key].values[key] == pytest.approx(dash.widgets[key].value)
         item = next(i for i in cards[key].items if i["key"] == key)
-        assert item["label"] == dash.widgets[key].name and item["key_step"] == C.declaration_of(key).keyboard_step
+        assert item["label"] == dash.widgets[key].name and item["key_step"] == by_name()[key].keyboard_step
     cards["track"].receive("track", 2.1234)
     assert dash.coach.track == pytest.approx(2.1234) and dash.widgets["track"].value == pytest.approx(2.1234)
     assert cards["track"].values["track"] == pytest.approx(2.1234)
