@@ -148,7 +148,7 @@ class RolloverDashboard(pn.viewable.Viewer):
         self.uncertainty_view = UncertaintyView(scenario=s, active=False)
         self.engine_view = EngineCheckView(scenario=s)
         # the first screen: the coach, the verdict and the sweep (Viewers that watch the scenario themselves)
-        self.cross_section_view = CrossSectionView(scenario=s, output_backend=self.output_backend)
+        self.cross_section_view = CrossSectionView(scenario=s)
         self.verdict_view = VerdictView(scenario=s)
         self.sweep = SweepControl()  # steps the V_y0 slider ("rv-w-lateral_speed") in the page
         by_key = {**self.families, "compare": self.compare_view, "paper": self.paper_view,

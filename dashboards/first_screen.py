@@ -72,23 +72,22 @@ class ScenarioView(pn.viewable.Viewer):
 
 
 class CrossSectionView(ScenarioView):
-    """The coach's cross-section (:class:`~dashboards.cross_section_figure.CrossSectionFigure`)."""
-
-    output_backend = param.Selector(default="canvas", objects=["canvas", "webgl", "svg"])
+    """The coach's cross-section (:class:`~dashboards.cross_section_figure.CrossSectionFigure`), an SVG drawing."""
 
     def __init__(self, **params):
         super().__init__(**params)
         s = self.scenario
-        self.figure = CrossSectionFigure(s.coach, float(to_kmh(s.lateral_speed)), output_backend=self.output_backend,
-                                         width=None, sizing_mode="stretch_width", max_width=480, min_width=280)
-        self._pane = pn.pane.Bokeh(self.figure.figure, margin=(0, 4), css_classes=["rv-cross-section"],
-                                   sizing_mode="stretch_width", max_width=480, min_width=280)
+        self.figure = CrossSectionFigure(s.coach, float(to_kmh(s.lateral_speed)))
+        self._pane = pn.pane.HTML(self.figure.html, margin=(0, 4), css_classes=["rv-cross-section"],
+                                  sizing_mode="stretch_width", max_width=480, min_width=280)
 
     def __panel__(self):
         return self._pane
 
     def _render(self):
         self.figure.update(self.scenario.coach, float(to_kmh(self.scenario.lateral_speed)))
+        if self._pane.object != self.figure.html:
+            self._pane.object = self.figure.html
 
 
 class VerdictView(ScenarioView):

@@ -33,6 +33,7 @@ from rollover.notes import VARIANT_SUMMARY, parameter_label, variant_note
 from rollover.scenario import COACH_PARAMETERS, SCENARIO_PARAMETERS, from_kmh, to_kmh
 
 from . import families as FAM
+from .cross_section_figure import CrossSectionFigure
 from .tables import findings_html, speed_table_html
 from . import downloads as DL
 from .data import verdict_data
@@ -377,10 +378,6 @@ def report_html(scenario, *, title=None, preset=None, vehicle_notes=None, compar
     if slider is not None:
         models.update(vy0_slider=slider, vy0_outcome=outcome)
     models.update(compare_models)
-    from .cross_section_figure import CrossSectionFigure
-
-    models["cross_section"] = CrossSectionFigure(coach, float(to_kmh(scenario.lateral_speed)), width=None,
-                                                 sizing_mode="stretch_width", max_width=520).figure
     unc = _uncertainty_models(scenario) if uncertainty else None
     if isinstance(unc, str):
         unc_error, unc = unc, None
@@ -389,6 +386,9 @@ def report_html(scenario, *, title=None, preset=None, vehicle_notes=None, compar
     if unc is not None:
         models.update({f"uncertainty_{k}": m for k, m in unc[1].items()})
     script, divs, bokeh_js, bokeh_css = _bokeh_parts(models)
+    # the dashboard's own drawing (SVG markup, not an embedded model)
+    divs["cross_section"] = CrossSectionFigure(coach, float(to_kmh(scenario.lateral_speed)), max_width=520,
+                                               min_width=0).html
     compare_html = compare_parts(divs) if compare_parts else ""
     record = run_record(scenario, preset_name)
     extra = compare_html + (_uncertainty_section(unc[0], divs) if unc is not None else "") + _engine_section(engine)

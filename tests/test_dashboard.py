@@ -495,17 +495,20 @@ def test_served_first_document_stays_small(monkeypatch):
     the 15 sliders and the row holding the two 30, the About & glossary disclosure 1 (256); the k–Δt
     figure's no-force bands of every status one renderer, not one per status: 236; each sidebar card of controls
     one page element of native inputs (dashboards.control_card), where its sliders, boxes, rows, notes, labels,
-    choices and card were about a dozen models each: 166."""
+    choices and card were about a dozen models each: 166; the cross-section an SVG drawing in one HTML pane, where
+    its bare Plot, sources, glyphs and annotations were 31: 136."""
     from bokeh.models import CheckboxGroup, GlyphRenderer, Plot
 
     d, doc = _served_first_document(monkeypatch)
-    assert len(doc.models) <= 166
+    assert len(doc.models) <= 136
     plots = [m for m in doc.models if isinstance(m, Plot)]
-    assert sorted(p.name for p in plots) == ["cross_section", "obstacle_vy0"]  # no legend figure beside the plot
+    assert [p.name for p in plots] == ["obstacle_vy0"]  # no legend figure beside the plot, the coach drawn in SVG
+    drawing = [m for m in doc.models if "rv-cross-section" in (getattr(m, "css_classes", None) or [])]
+    assert [type(m).__name__ for m in drawing] == ["HTML"] and "&lt;svg" in drawing[0].text
     fig = d.figures["obstacle_vy0"]
     # every drawn renderer is a real one (no legend proxies), with only its glyph
     renderers = [m for m in doc.models if isinstance(m, GlyphRenderer)]
-    assert set(renderers) == set(fig.fig.renderers) | set(d.cross_section_view.figure.figure.renderers)
+    assert set(renderers) == set(fig.fig.renderers)
     assert all(r.nonselection_glyph == "auto" and r.muted_glyph == "auto" for r in renderers)
     for plot in plots:  # one filter and one selection policy per figure
         assert len({r.view.filter for r in plot.renderers}) == 1

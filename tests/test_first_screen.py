@@ -78,13 +78,41 @@ def test_inactive_views_wait_until_shown():
 
     s = Scenario()
     view = CrossSectionView(scenario=s, active=False)
-    shapes = view.figure.shapes.data
+    shown = view._pane.object
     s.coach.track = 2.4
-    assert view.figure.shapes.data is shapes  # hidden: nothing touched
+    assert view._pane.object is shown and "T = 2.400 m" not in view.figure.labels  # hidden: nothing touched
     view.active = True
-    assert max(view.figure.shapes.data["xs"][0]) - min(view.figure.shapes.data["xs"][0]) == pytest.approx(2.4)
-    labels = [t for t in view.figure.points.data["text"] if t]
-    assert "T = 2.400 m" in labels and "V_y0 = 15 km/h" in labels
+    assert view._pane.object == view.figure.html != shown
+    outline = [y for y, _ in view.figure.outline]
+    assert max(outline) - min(outline) == pytest.approx(2.4)
+    assert "T = 2.400 m" in view.figure.labels and "V_y0 = 15 km/h" in view.figure.labels
+
+
+def test_cross_section_drawing_is_to_scale_and_named():
+    """The SVG's body outline, read back from the markup, is T wide and H high in one scale; the image's
+    name gives the dimensions in words (a screen reader reads it; the drawing has no other text for it)."""
+    import xml.etree.ElementTree as ET
+
+    from dashboards.cross_section_figure import VIEW_WIDTH, CrossSectionFigure
+
+    coach = Coach.paper()
+    coach.track, coach.body_height, coach.impact_height = 2.5, 3.5, 1.1
+    fig = CrossSectionFigure(coach, 30.0)
+    svg = ET.fromstring(fig.svg)
+    ns = "{http://www.w3.org/2000/svg}"
+    assert svg.get("role") == "img" and svg.get("viewBox").startswith(f"0 0 {VIEW_WIDTH:.1f} ")
+    body = [tuple(map(float, q.split(","))) for q in svg.find(f"{ns}polygon").get("points").split()]
+    xs, ys = [x for x, _ in body], [y for _, y in body]
+    assert (max(ys) - min(ys)) / (max(xs) - min(xs)) == pytest.approx(3.5 / 2.5, rel=2e-3)
+    texts = [t.text for t in svg.iter(f"{ns}text")]
+    assert texts == [*fig.labels[:5], "V_y0 = 30 km/h", "push F_T (§2.2)",
+                     "A (pivot)", "B", "C", "D", "CG", "P"]
+    name = svg.get("aria-label")
+    assert "T = 2.500 m" in name and "H = 3.50 m" in name and "H_p = 1.10 m" in name and "30 km/h" in name
+    assert svg.find(f"{ns}title").text == name
+    # the V_y0 arrow grows with V_y0 and is gone at rest (no zero-length arrow head)
+    lines = lambda f: [e for e in ET.fromstring(f.svg).iter(f"{ns}line") if e.get("stroke-width") == "3"]
+    assert len(lines(fig)) == 2 and len(lines(CrossSectionFigure(coach, 0.0))) == 1
 
 
 def test_sweep_button_steps_the_vy0_slider_in_the_page():

@@ -10,17 +10,14 @@ from dashboards.testing import wait_for
 
 pytestmark = pytest.mark.browser
 
-# what the first screen shows: the drawing's labels and outline, and the verdict's words
+# what the first screen shows: the drawing's labels and outline (its SVG markup), and the verdict's words
 SHOWN_JS = """() => {
-  const d = Bokeh.documents[0];
-  const pts = d.get_model_by_name('cross_section:points'), shapes = d.get_model_by_name('cross_section:shapes');
-  const verdict = [...d.all_models].find(m => m.css_classes && m.css_classes.includes('rv-verdict-pane'));
-  return JSON.stringify([Array.from(pts.data.text), Array.from(shapes.data.xs[0]), Array.from(shapes.data.ys[0]),
-                         verdict.text]);
+  const d = Bokeh.documents[0], has = (m, c) => m.css_classes && m.css_classes.includes(c);
+  const drawing = [...d.all_models].find(m => has(m, 'rv-cross-section'));
+  const verdict = [...d.all_models].find(m => has(m, 'rv-verdict-pane'));
+  return JSON.stringify([drawing.text, verdict.text]);
 }"""
-BOX_JS = """(name) => { const m = Bokeh.documents[0].get_model_by_name(name); const v = m && Bokeh.index.find_one(m);
-  if (v == null) { return null; } const r = v.el.getBoundingClientRect();
-  return {x: r.x, y: r.y, width: r.width, height: r.height}; }"""
+DRAWING = ".rv-cross-section svg[role=img]"
 TABS_ACTIVE_JS = "() => [...Bokeh.documents[0].all_models].find(m => m.css_classes && m.css_classes.includes('rv-tabs')).active"
 # the focused element, through the shadow roots
 FOCUSED_JS = """() => { let a = document.activeElement;
@@ -44,8 +41,11 @@ def _in_viewport(box, width=1280, height=800):
 def test_first_screen_shows_the_coach_and_the_verdict(page, artifacts_dir):
     assert page.evaluate("() => window.scrollY") == 0
     verdict = page.locator("[data-verdict]").first
-    wait_for(lambda: _in_viewport(page.evaluate(BOX_JS, "cross_section")), "the cross-section is not on the first screen")
-    assert page.evaluate(BOX_JS, "cross_section")["width"] > 250
+    drawing = page.locator(DRAWING).first
+    wait_for(lambda: _in_viewport(drawing.bounding_box()), "the cross-section is not on the first screen")
+    assert drawing.bounding_box()["width"] > 250 and drawing.bounding_box()["height"] > 180
+    assert "track T = 1.995 m" in drawing.get_attribute("aria-label")
+    assert "V_y0 = 15 km/h" in drawing.text_content()
     assert _in_viewport(verdict.bounding_box()), verdict.bounding_box()
     text = verdict.inner_text()
     assert "At 15 km/h the coach stays upright." in text
