@@ -25,6 +25,8 @@ WRITE = ("import sys, time; from dashboards.report import report_html; from roll
 FIRST_PLOT_JS = """() => { if (!window.Bokeh || !Bokeh.index) return false;
   for (const v of Bokeh.index) { if (v.model.type != "Notifications" && v.has_finished()) return true; }
   return false; }"""
+DRAWING_JS = ("(() => { const s = document.querySelector('#first-screen svg[role=img]');"
+              " return s != null && s.getBoundingClientRect().width > 0; })()")
 
 
 def export(root, path):
@@ -36,13 +38,19 @@ def export(root, path):
 
 
 def first_plot(browser, path):
-    """Seconds from navigation to the first plot painted (a fresh page, file://)."""
+    """Seconds from navigation to the first plot painted (a fresh page, file://): the first screen's drawing
+    (SVG) when the report has one, else the first Bokeh root; and to the first Bokeh figure after a jump to the
+    figures (built as they come near the viewport)."""
     page = browser.new_page(viewport={"width": 1280, "height": 800})
     try:
         t0 = time.perf_counter()
         page.goto(path.as_uri(), wait_until="commit")
+        page.wait_for_function(f"() => {DRAWING_JS} || ({FIRST_PLOT_JS})()", timeout=180000, polling=20)
+        first = time.perf_counter() - t0
+        page.wait_for_function("() => document.getElementById('figures') != null")
+        page.evaluate("() => document.getElementById('figures').scrollIntoView()")
         page.wait_for_function(FIRST_PLOT_JS, timeout=180000, polling=20)
-        return time.perf_counter() - t0
+        return first, time.perf_counter() - t0
     finally:
         page.close()
 
@@ -70,11 +78,12 @@ def main(argv=None):
             finally:
                 browser.close()
         print(f"default report, {args.rounds} interleaved rounds (first plot from file://, headless Chromium)")
-        ref = statistics.median(times[next(iter(roots))])
+        ref = [statistics.median(t) for t in zip(*times[next(iter(roots))])]
         for name in roots:
-            med = statistics.median(times[name])
+            first, chart = (statistics.median(t) for t in zip(*times[name]))
             print(f"  {name:14s} size {paths[name].stat().st_size / 1e6:5.2f} MB; cold export {cold[name]:5.2f} s; "
-                  f"first plot median {med:5.2f} s (min {min(times[name]):.2f}, ratio {med / ref:.2f})")
+                  f"first plot median {first:5.2f} s (ratio {first / ref[0]:.2f}); first Bokeh figure after a jump "
+                  f"to the figures {chart:5.2f} s (ratio {chart / ref[1]:.2f})")
 
 
 if __name__ == "__main__":

@@ -50,11 +50,11 @@ def test_no_serious_violation_in_the_report(browser, axe_path, tmp_path):
     page = context.new_page()
     try:
         page.goto(path.as_uri())
-        page.wait_for_function("() => window.Bokeh && Bokeh.documents.length > 0 && window.__rollover_a11y != null",
-                               timeout=60000)
+        page.wait_for_function("() => window.Bokeh != null", timeout=60000)
         from test_report import scroll_through
 
-        scroll_through(page)  # the figures are built as they come into view
+        scroll_through(page)  # the figures are built as they come into view (the first screen has none)
+        page.wait_for_function("() => window.__rollover_a11y != null", timeout=60000)
         handles = page.evaluate("""() => [...Bokeh.index.query(v => v.model.type == 'Slider')].flatMap(
             v => [...v.shadow_el.querySelectorAll('.noUi-handle')].map(h => h.getAttribute('aria-label')))""")
         assert handles and all(handles), handles  # every slider handle named

@@ -126,8 +126,9 @@ def _open(browser, path):
     page.on("pageerror", lambda e: errors.append(str(e)))
     page.on("dialog", lambda d: (errors.append(f"dialog: {d.message}"), d.dismiss()))
     page.goto(path.as_uri())
-    page.wait_for_function("() => window.Bokeh && Bokeh.documents.length > 0 && Bokeh.index && "
-                           "Object.keys(Bokeh.index).length > 0", timeout=30000)
+    # the first screen is HTML and an SVG drawing; the figures below are built as they come near the viewport
+    page.wait_for_function("() => window.Bokeh != null && document.querySelector('#first-screen svg[role=img]')",
+                           timeout=30000)
     scroll_through(page)
     return page, aborted, errors
 
