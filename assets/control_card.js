@@ -1,5 +1,5 @@
-// A sidebar card of the dashboard's controls drawn by the browser's own inputs
-// (dashboards.control_card.ControlCard): a <details> card with its title; per slider a label with its
+// Sidebar cards of the dashboard's controls drawn by the browser's own inputs
+// (dashboards.control_card.ControlCard): <details> cards with their titles; per slider a label with its
 // value, an <input type=range>, a box to type the value and a note; per choice its buttons; number
 // boxes side by side; a range's two ends; a drop-down list; checkboxes. A change is sent to the server as a message {key, value}; the server
 // checks it and answers with the held values and a new revision (a refused value snaps back).
@@ -25,11 +25,16 @@ function element(tag, cls, text) {
 }
 
 export function render({ model, el }) {
-  const card = element("details", "rv-card")
-  card.open = true
-  const summary = element("summary", "rv-card-title", model.title)
-  const body = element("div", "rv-card-body")
-  card.append(summary, body)
+  // one <details> card per title (model.titles); each item names its card (item.group)
+  const cards = element("div", "rv-cards")
+  const bodies = model.titles.map((title) => {
+    const card = element("details", "rv-card")
+    card.open = true
+    const body = element("div", "rv-card-body")
+    card.append(element("summary", "rv-card-title", title), body)
+    cards.append(card)
+    return body
+  })
   const rows = {}
   const uid = Math.random().toString(36).slice(2, 9)
   const registry = window.__rollover_controls || (window.__rollover_controls = {})
@@ -205,7 +210,9 @@ export function render({ model, el }) {
 
   let numbers = null  // consecutive number boxes share one line
   for (const item of model.items) {
+    const body = bodies[item.group || 0]
     let made
+    if (item.kind === "number" && numbers != null && numbers.parentElement !== body) { numbers = null }
     if (item.kind === "number") {
       if (numbers == null) { numbers = element("div", "rv-numbers"); body.append(numbers) }
       made = number(item, numbers)
@@ -242,5 +249,5 @@ export function render({ model, el }) {
   model.on("values", show_values)
   model.on("revision", () => { show_values(); answered() })
   model.on("notes", show_notes)
-  return card
+  return cards
 }

@@ -1,11 +1,11 @@
-"""A sidebar card of controls as one page element: :class:`ControlCard`.
+"""Sidebar cards of controls as one page element: :class:`ControlCard`.
 
 The card's controls are drawn by the browser's own inputs (``assets/control_card.js``) in a
 ``<details>`` card: each slider as its label with the value, an ``<input type=range>``, a box to
 type the value and its note; each choice as its buttons; the Δt boxes side by side; a checkbox. A
-card is one Panel object and one Bokeh model, where a Panel card with a slider, a typed-value box,
-their row and a note per control were about twenty (the sidebar was most of a session's models and
-most of its build time).
+card, or the sidebar's four cards together, is one Panel object and one Bokeh model, where a Panel
+card with a slider, a typed-value box, their row and a note per control were about twenty (the
+sidebar was most of a session's models and most of its build time).
 
 The values live where they did: each control has its Panel widget (``controls.slider``,
 ``controls.choice``, ``controls.duration_input``, a Checkbox), linked to the model's parameter and
@@ -97,18 +97,22 @@ def control_item(key, kind, widget, key_step=None, note=None):
 
 
 class ControlCard(JSComponent):
-    """A card of controls drawn by the browser's native inputs, their values held by Panel widgets.
+    """Cards of controls drawn by the browser's native inputs, their values held by Panel widgets.
 
     Parameters
     ----------
     title : str
-        The card's title.
+        The card's title (one card).
     controls : list of tuple
         ``(key, kind, widget, key_step, note)`` per control, in page order (see :func:`control_item`).
+    groups : list of (str, list of tuple), optional
+        Several cards in one page element instead: ``(title, controls)`` per card, in page order
+        (one element, one Bokeh model, for all the sidebar's cards).
     """
 
-    title = param.String(default="", doc="The card's title.")
-    items = param.List(default=[], doc="One dict per control (:func:`control_item`), in page order.")
+    titles = param.List(default=[], item_type=str, doc="The cards' titles, in page order.")
+    items = param.List(default=[], doc="One dict per control (:func:`control_item`) with its card's index "
+                                       "(``group``), in page order.")
     values = param.Dict(default={}, doc="Control key -> the value held as the page shows it (a slider's or box's "
                                         "number in its display unit, a choice's option index, a checkbox's state).")
     notes = param.Dict(default={}, doc="Note key -> the note (HTML) under its control.")
@@ -118,13 +122,17 @@ class ControlCard(JSComponent):
     _esm = CONTROL_CARD_JS
     _stylesheets = [CONTROL_CARD_CSS]
 
-    def __init__(self, title, controls, **params):
+    def __init__(self, title=None, controls=(), *, groups=None, **params):
         params.setdefault("sizing_mode", "stretch_width")
         params.setdefault("margin", 0)
-        self.widgets = {key: widget for key, _, widget, *_ in controls}
-        self._kinds = {key: kind for key, kind, *_ in controls}
-        items = [control_item(key, kind, widget, *rest) for key, kind, widget, *rest in controls]
-        super().__init__(title=title, items=items, values={k: self._shown(k) for k in self.widgets}, **params)
+        groups = [(title, controls)] if groups is None else list(groups)
+        every = [control for _, controls in groups for control in controls]
+        self.widgets = {key: widget for key, _, widget, *_ in every}
+        self._kinds = {key: kind for key, kind, *_ in every}
+        items = [dict(control_item(key, kind, widget, *rest), group=i)
+                 for i, (_, controls) in enumerate(groups) for key, kind, widget, *rest in controls]
+        super().__init__(titles=[str(t) for t, _ in groups], items=items,
+                         values={k: self._shown(k) for k in self.widgets}, **params)
         for key, widget in self.widgets.items():
             widget.param.watch(lambda event, _key=key: self._follow(_key), "value")
 

@@ -47,10 +47,11 @@ def placed_when_shown(container, after, *panes):
 
 
 def control_cards(widgets):
-    """One :class:`~dashboards.control_card.ControlCard` per group of :func:`dashboards.controls.sidebar_cards`
-    (each slider with its typed value and its note, each choice with its note), drawn from the Panel widgets
-    ``widgets[key]`` that hold the values."""
-    cards = []
+    """The sidebar's cards of controls, a card per group of :func:`dashboards.controls.sidebar_cards` (each
+    slider with its typed value and its note, each choice with its note), drawn from the Panel widgets
+    ``widgets[key]`` that hold the values: a list of one :class:`~dashboards.control_card.ControlCard` that
+    draws them all (one page element)."""
+    groups = []
     for title, specs in C.sidebar_cards(PARAMETERS).items():
         controls = []
         for spec in specs:
@@ -58,8 +59,8 @@ def control_cards(widgets):
             step = spec.keyboard_step if spec.control == "slider" else None
             controls.append((spec.name, spec.control, widgets[spec.name], step, note if note in CONTROL_NOTES else None))
         controls += [(key, "check", widgets[key], None, None) for key in _CARD_EXTRAS.get(title, ())]
-        cards.append(ControlCard(title, controls, css_classes=["rv-control-card"]))
-    return cards
+        groups.append((title, controls))
+    return [ControlCard(groups=groups, css_classes=["rv-control-card"])]
 
 
 def sidebar(vehicle, preset_note, cards):
