@@ -1,13 +1,13 @@
 // What the page's widgets need for keyboard and screen-reader users and BokehJS/Panel do not give:
-// the WAI-ARIA Tabs pattern on the tab bar (roles, aria-selected, one Tab stop, arrow keys, Home/End,
-// Enter/Space), names on slider handles, icon-only buttons (player, spinners) and file inputs; slider
-// handles announce their value unrounded and step about 1 % of their range per arrow key.
+// names on slider handles, icon-only buttons (player, spinners) and file inputs; slider handles
+// announce their value unrounded and step about 1 % of their range per arrow key. (The tab bar is
+// the project's own, dashboards.tab_bar, with the WAI-ARIA Tabs pattern built in.)
 // Run (as a Bokeh CustomJS) when the document is ready; it patches the render methods of those
 // widgets' view classes once per page, so views built later (a tab opened) get the same.
 (function () {
   const B = window.Bokeh
   if (B == null) { return }
-  const state = window.__rollover_a11y || (window.__rollover_a11y = {patched: 0, tabs_id: 0})
+  const state = window.__rollover_a11y || (window.__rollover_a11y = {patched: 0})
 
   // from the CustomJS's args (dashboards.accessibility.slider_keys): a Map or a plain object
   const steps_of = typeof keyboard_steps !== "undefined" ? keyboard_steps : null
@@ -23,25 +23,6 @@
   }
   function name_el(el, text) {
     if (el != null && text && !el.getAttribute("aria-label")) { el.setAttribute("aria-label", text) }
-  }
-
-  // The tab bar is rebuilt while a newly opened panel arrives (and again when its deferred views do):
-  // for a few seconds after a key press in it, put the focus back on the tab the user is on if it was lost.
-  function keep_focus(view, index) {
-    view.__rv_want = index
-    if (view.__rv_keep != null) { clearInterval(view.__rv_keep) }
-    let n_checks = 0
-    const keep = view.__rv_keep = setInterval(() => {
-      const el = view.header_els[view.__rv_want]
-      let deep = document.activeElement
-      while (deep != null && deep.shadowRoot != null && deep.shadowRoot.activeElement != null) {
-        deep = deep.shadowRoot.activeElement
-      }
-      const lost = deep == null || deep === document.body || !deep.isConnected ||
-                   (deep.tabIndex < 0 && !view.header_els.includes(deep))
-      if (el != null && el.isConnected && lost) { el.focus() }
-      if (++n_checks >= 50) { clearInterval(keep); if (view.__rv_keep === keep) { view.__rv_keep = null } }
-    }, 100)
   }
 
   const fixes = {
@@ -124,55 +105,6 @@
                                           attributeFilter: ["aria-selected", "role"]})
       }
     },
-    tabs(view) {
-      const wrapper = view.headers_wrapper_el
-      const headers = view.header_els || []
-      if (wrapper == null) { return }
-      if (view.__rv_id == null) { view.__rv_id = `rv-tabs-${state.tabs_id++}` }
-      // BokehJS appends the tab bar after the panels (a grid places it above): put it first in the
-      // DOM, so that it comes before the panel's contents in the focus order too
-      const header = view.header_el
-      if (header != null && header.parentNode != null && header.parentNode.firstElementChild !== header) {
-        const first = [...header.parentNode.children].find((el) => el.tagName != "STYLE" && el.tagName != "LINK")
-        if (first != null && first !== header) { header.parentNode.insertBefore(header, first) }
-      }
-      wrapper.setAttribute("role", "tablist")
-      wrapper.setAttribute("aria-label", "Views")
-      const active = view.model.active
-      headers.forEach((el, i) => {
-        el.setAttribute("role", "tab")
-        el.id = `${view.__rv_id}-tab-${i}`
-        el.setAttribute("aria-selected", String(i == active))
-        el.tabIndex = i == active ? 0 : -1
-        if (!el.__rv_keys) {
-          el.__rv_keys = true
-          el.addEventListener("keydown", (event) => {
-            const n = view.header_els.length
-            const k = event.key
-            let j = null
-            if (k == "ArrowRight") { j = (i + 1) % n } else if (k == "ArrowLeft") { j = (i - 1 + n) % n }
-            else if (k == "Home") { j = 0 } else if (k == "End") { j = n - 1 }
-            if (j != null) {
-              event.preventDefault()
-              const next = view.header_els[j]  // focus moves; the active tab stays the one Tab stop
-              next.focus()
-              keep_focus(view, j)
-              next.scrollIntoView({block: "nearest", inline: "nearest"})
-            } else if (k == "Enter" || k == " " || k == "Spacebar") {
-              event.preventDefault()
-              view.change_active(i)
-              keep_focus(view, i)
-            }
-          })
-          el.addEventListener("focus", () => el.scrollIntoView({block: "nearest", inline: "nearest"}))
-        }
-      })
-      view.child_views.forEach((child, i) => {
-        if (child == null || child.el == null) { return }
-        child.el.setAttribute("role", "tabpanel")
-        child.el.setAttribute("aria-labelledby", `${view.__rv_id}-tab-${i}`)
-      })
-    },
   }
 
   function kind(view) {
@@ -181,7 +113,6 @@
     if (/Spinner$/.test(t) || /FloatInput$/.test(t) || /IntInput$/.test(t)) { return "spinner" }
     if (/FileInput$/.test(t)) { return "file_input" }
     if (/Player$/.test(t)) { return "player" }
-    if (/Tabs$/.test(t)) { return "tabs" }
     if (/MultiChoice$/.test(t)) { return "multi_choice" }
     if (/TextInput$/.test(t) || /Select$/.test(t) || t == "Checkbox") { return "text_input" }
     return null
@@ -212,25 +143,15 @@
   function patch_view_class(view) {
     const proto = Object.getPrototypeOf(view)
     patch(proto, "render")
-    if (kind(view) == "tabs") {
-      patch(proto, "_update_headers")
-      patch(proto, "update_active")
-      patch(proto, "_after_layout")
-    }
   }
 
   // view classes of models that may only appear later (a tab's first opening)
   for (const name of ["Slider", "RangeSlider", "Spinner", "FileInput", "panel.models.widgets.Player",
-                      "panel.models.tabs.Tabs", "Tabs", "TextInput", "Select", "Checkbox", "MultiChoice"]) {
+                      "TextInput", "Select", "Checkbox", "MultiChoice"]) {
     const model = B.Models.get(name)
     const view_cls = model != null ? model.prototype.default_view : null
     if (view_cls != null) {
       patch(view_cls.prototype, "render")
-      if (/Tabs$/.test(name)) {
-        patch(view_cls.prototype, "_update_headers")
-        patch(view_cls.prototype, "update_active")
-        patch(view_cls.prototype, "_after_layout")
-      }
     }
   }
   for (const view of B.index.query((v) => kind(v) != null)) {

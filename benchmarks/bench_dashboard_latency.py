@@ -125,7 +125,7 @@ def measure_uncertainty_tab(browser, base, samples):
     open_app(page, f"{base}/app", "obstacle_vy0:current")
     source = "uncertainty:CVS_hist"
     t0 = time.perf_counter()
-    page.locator(".bk-tab", has_text="Uncertainty").first.click()
+    page.locator(".rv-tab", has_text="Uncertainty").first.click()
     # the figures exist at once (empty): wait for the histogram's data
     page.wait_for_function(f"""() => {{ const s = Bokeh.documents[0].get_model_by_name('{source}');
         return s != null && s.data.top != null && Array.from(s.data.top).reduce((a, b) => a + b, 0) > 0; }}""",

@@ -57,7 +57,7 @@ def start(root, port):
 def open_tab(page):
     """Click the Uncertainty tab; ms until the CVS histogram is painted with data."""
     t0 = time.perf_counter()
-    page.locator(".bk-tab", has_text="Uncertainty").first.click()
+    page.locator(".rv-tab", has_text="Uncertainty").first.click()
     page.wait_for_function(FILLED_JS, timeout=120000)
     page.evaluate("() => new Promise(r => requestAnimationFrame(() => setTimeout(r, 0)))")
     return (time.perf_counter() - t0) * 1e3
@@ -73,7 +73,7 @@ def other_session_wait(browser, base):
     open_app(waiting, f"{base}/app", CURRENT)
     opening = browser.new_page(viewport={"width": 1400, "height": 1000})
     open_app(opening, f"{base}/app", CURRENT)
-    opening.locator(".bk-tab", has_text="Uncertainty").first.click(no_wait_after=True)
+    opening.locator(".rv-tab", has_text="Uncertainty").first.click(no_wait_after=True)
     waiting.wait_for_timeout(150)
     ms = times(waiting, "rv-w-lateral_speed", CURRENT, [23.0], 0)[0]
     opening.wait_for_function(FILLED_JS, timeout=120000)

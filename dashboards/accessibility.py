@@ -1,9 +1,8 @@
 """What makes the served page usable from the keyboard, with a screen reader and on a phone.
 
 - :data:`A11Y_JS` (``assets/a11y.js``), run by a Bokeh ``CustomJS`` when the document is ready:
-  the WAI-ARIA Tabs pattern on the tab bar (roles, ``aria-selected``, one Tab stop, the arrow keys,
-  Home/End, Enter/Space) and accessible names on slider handles, icon-only buttons and file inputs,
-  which BokehJS and Panel do not set. No network: the script is in the page.
+  accessible names on slider handles, icon-only buttons and file inputs, which BokehJS and Panel do
+  not set (the tab bar, :mod:`dashboards.tab_bar`, has the WAI-ARIA Tabs pattern of its own). No network: the script is in the page.
   In a notebook cell, where no ``document_ready`` callback runs, :func:`notebook_script` runs it.
 - :data:`PAGE_TEMPLATE`: Panel's page with a ``<meta name="viewport">`` tag and the app inside a
   ``<main>`` landmark.
@@ -18,7 +17,7 @@ from panel.custom import JSComponent
 from rollover.parameters import PARAMETERS
 from rollover.resources import read_asset_text
 
-__all__ = ["A11Y_JS", "PAGE_TEMPLATE", "LAYOUT_CSS", "WRAP_CSS", "NARROW_CSS", "ALERT_CSS", "TABS_CSS", "FILE_INPUT_CSS", "a11y_callback", "install_page",
+__all__ = ["A11Y_JS", "PAGE_TEMPLATE", "LAYOUT_CSS", "WRAP_CSS", "NARROW_CSS", "ALERT_CSS", "FILE_INPUT_CSS", "a11y_callback", "install_page",
            "notebook_script", "AccessibilityScript",
            "slider_keys"]
 
@@ -41,8 +40,6 @@ LAYOUT_CSS = """
 """
 #: A Row whose children wrap below one another when the page is narrow.
 WRAP_CSS = "@media (max-width: 900px) { :host { flex-wrap: wrap !important; min-width: 0 !important; } }"
-#: The tab bar wraps onto a second row rather than hiding tabs beyond the edge with no cue.
-TABS_CSS = ".bk-headers-wrapper { flex-wrap: wrap !important; overflow-x: visible !important; }"
 #: Panel's warning Alert with a darker text (its own #997404 on #fff3cd is 3.9:1; this is 7:1).
 ALERT_CSS = ":host(.alert-warning) { color: #5c4503 !important; } :host(.alert-warning) * { color: inherit !important; }"
 #: A file input that stays inside its own box (the browser's native control is wider than the 160 px it gets).

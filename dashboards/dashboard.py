@@ -17,7 +17,7 @@ and pan survive an update.
 What keeps a slider step cheap (measured with benchmarks/bench_dashboard_latency.py, headless
 Chromium without a GPU, where every visible Bokeh figure costs ~20 ms of repaint per update):
 
-- one figure family per tab, and the tabs are dynamic (the browser holds only the shown tab);
+- one figure family per tab, and the page holds only the tabs seen, the open one shown;
   hidden views are marked stale and recomputed when their tab is opened; in a server session the
   other tabs are not even built until their first view, so a new session costs what its first tab
   shows; hidden messages and the engine check's results join the page when first shown;
@@ -54,9 +54,10 @@ from . import controls as C
 from . import downloads as DL
 from . import families as FAM
 from . import page_layout as L
-from .accessibility import ALERT_CSS, NARROW_CSS, TABS_CSS, install_page, notebook_script
+from .accessibility import ALERT_CSS, NARROW_CSS, install_page, notebook_script
 from .background import background_download
 from .compare_tab import CompareView
+from .tab_bar import TabBar
 from .dashboard_common import (CONTROL_NOTES, CSS, DEFERRED_VIEWS, TAB_NAMES, TAB_VIEWS,  # noqa: F401
                                UNCERTAINTY_TAB, _PRESET_PARAMS)
 from .engine_view import EngineCheckView
@@ -125,7 +126,8 @@ class RolloverDashboard(pn.viewable.Viewer):
         self.param.watch(self._on_preset, "preset")
         self.refresh(all_tabs=not sch.lazy)
         sch.initial = False
-        self.input_guard.cover(self._layout)  # every control without its own checks (lazy tabs: on opening)
+        for part in [self._layout, *self.tab_panels]:  # every control without its own checks (lazy tabs: on opening)
+            self.input_guard.cover(part)
 
     # ---- construction ---------------------------------------------------------------------------
     def _build_views(self):
@@ -221,26 +223,28 @@ class RolloverDashboard(pn.viewable.Viewer):
                                    label="Download report", color="primary", css_classes=["rv-w-report"], width=170)
 
     def _build_layout(self):
-        contents = []
+        #: What each tab shows, by tab index: a Column (in a server session filled on the tab's first view).
+        self.tab_panels = panels = []
         for i, keys in TAB_VIEWS.items():
             if self.scheduler.lazy and i != 0:
-                placeholder = pn.Column(sizing_mode="stretch_width", min_height=300, stylesheets=[NARROW_CSS])
-                self.scheduler.defer_tab(i, placeholder, lambda _k=keys: self._tab_items(_k))
-                contents.append(placeholder)
+                panel = pn.Column(sizing_mode="stretch_width", min_height=300, stylesheets=[NARROW_CSS])
+                self.scheduler.defer_tab(i, panel, lambda _k=keys: self._tab_items(_k))
             else:
-                contents.append(pn.Column(*self._tab_items(keys), sizing_mode="stretch_width",
-                                          stylesheets=[NARROW_CSS]))
-        self.tabs = tabs = pn.Tabs(*zip(TAB_NAMES, contents), sizing_mode="stretch_width", dynamic=True,
-                                   css_classes=["rv-tabs"], stylesheets=[NARROW_CSS, TABS_CSS])
+                panel = pn.Column(*self._tab_items(keys), sizing_mode="stretch_width", stylesheets=[NARROW_CSS])
+            panels.append(panel)
+        self.tabs = tabs = TabBar(TAB_NAMES, css_classes=["rv-tabs"])
+        # the open tab's panel; a tab's panel joins on its first opening and then hides and shows itself
+        # (the page holds only the tabs seen, and a tab seen before comes back without a new document part)
+        self._open_panels = pn.Column(panels[0], sizing_mode="stretch_width", margin=0, stylesheets=[NARROW_CSS])
         tabs.param.watch(self._on_tab, "active")
-        self.input_guard.add(tabs, {"active": C.index_check("Tab", lambda: len(tabs.objects))})
+        self.input_guard.add(tabs, {"active": C.index_check("Tab", lambda: len(tabs))})
         self.report_button = self._report_button()
         cards = self.control_notes.cards = L.control_cards(self.widgets)  # the notes go to their cards
         side = L.sidebar(self.vehicle, self.control_notes.notes["preset"], cards)
         #: Control key -> the :class:`~dashboards.control_card.ControlCard` that shows it on the page.
         self.control_cards = {k: card for card in cards for k in card.keys}
-        return L.page(L.header(self.report_button), tabs, [self.speed_table.table, self.speed_table.standards,
-                                                         self.engine_view],
+        return L.page(L.header(self.report_button), [tabs, self._open_panels],
+                      [self.speed_table.table, self.speed_table.standards, self.engine_view],
                       side, [self.input_message, self.validity.alert, self.url_check])
 
     def _tab_items(self, keys):
@@ -432,8 +436,15 @@ class RolloverDashboard(pn.viewable.Viewer):
     def _on_tab(self, event):
         self.cross_section_view.active = self.verdict_view.active = event.new == 0
         self.uncertainty_view.active = self._uncertainty_embedded or event.new == UNCERTAINTY_TAB
-        self.scheduler.tab_opened(event.new)
-        self.input_guard.cover(self.tabs)
+        panel = self.tab_panels[event.new]
+        with pn.io.hold():
+            self.scheduler.tab_opened(event.new)  # (built on its first view, before it joins the page)
+            shown = self._open_panels
+            if all(p is not panel for p in shown.objects):
+                shown.objects = [*shown.objects, panel]
+            for p in shown.objects:
+                p.visible = p is panel
+        self.input_guard.cover(panel)
 
     def _on_compare_choice(self, event):
         self.scheduler.mark_stale(self.compare_view)

@@ -143,6 +143,12 @@ state.timer = setInterval(() => {
 """
 
 
+#: The sweep button's own colours (white on #0b5cad, 6.6:1): a plain Bokeh button gets BokehJS's #428bca
+#: (3.6:1) wherever no Panel design styles it.
+SWEEP_CSS = (".bk-btn-primary { background-color: #0b5cad; border-color: #0a4f96; color: #ffffff; }"
+             " .bk-btn-primary:hover, .bk-btn-primary:focus { background-color: #0a4f96; }")
+
+
 class SweepControl(pn.viewable.Viewer):
     """One button that plays V_y0 across the slider's range and back, ``rate`` steps per second, until pressed again.
 
@@ -170,7 +176,7 @@ class SweepControl(pn.viewable.Viewer):
                 .replace("STEP", repr(float(self.step_kmh))))
         self.callback = CustomJS(code=code)
         self.button = Button(label=self.PLAY, button_type="primary", css_classes=["rv-w-sweep"], width=190,
-                             name="sweep")
+                             name="sweep", stylesheets=[SWEEP_CSS])
         self.button.js_on_event("button_click", self.callback)
         self._pane = pn.pane.Bokeh(self.button, margin=(5, 10))
 

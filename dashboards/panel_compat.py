@@ -109,10 +109,14 @@ def client_change(widget, events):
 
 
 def widget_models(widget):
-    """``[(ref, model)]`` of the Bokeh models showing ``widget`` (one per root), [] when unknown."""
+    """``[(ref, model)]`` of the Bokeh models showing ``widget`` (one per root), [] when unknown. For an ESM
+    component (``panel.custom``) the model holding its values: its ``data`` model."""
     if not hook_enabled("input_guard"):
         return []
-    return [(ref, model) for ref, (model, _) in list(widget._models.items())]
+    from panel.custom import ReactiveESM
+
+    esm = isinstance(widget, ReactiveESM)
+    return [(ref, model.data if esm else model) for ref, (model, _) in list(widget._models.items())]
 
 
 def widget_properties(widget, values):

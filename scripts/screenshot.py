@@ -51,7 +51,7 @@ def main(argv=None):
             page.wait_for_function(READY_JS, timeout=60000)
             page.evaluate(SET_SLIDER_JS, ["lateral_speed", args.vy0])
             if args.tab:
-                page.locator(".bk-tab", has_text=args.tab).first.click()
+                page.locator(".rv-tab", has_text=args.tab).first.click()
             page.wait_for_timeout(1500)
             out = Path(args.output)
             out.parent.mkdir(parents=True, exist_ok=True)

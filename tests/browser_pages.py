@@ -88,13 +88,17 @@ def drag_slider(page, cls, dx, tries=3):
     return before, page.evaluate(VALUE_JS, cls)
 
 
-#: JavaScript defining ``tabHeaders(root)``: every tab header (``.bk-tab``) under ``root``, through the shadow
+#: The open tab's index, as the page's tab bar (``dashboards.tab_bar``, an ESM component: its values on ``data``) holds it.
+ACTIVE_TAB_JS = ("() => [...Bokeh.documents[0].all_models].find(m => m.css_classes && m.css_classes.includes('rv-tabs'))"
+                 ".data.active")
+
+#: JavaScript defining ``tabHeaders(root)``: every tab header (``.rv-tab``) under ``root``, through the shadow
 #: roots BokehJS draws into; prefix it to a page function's body.
 TAB_HEADERS_FN = """const tabHeaders = (root) => {
   const found = [];
   const walk = (r) => {
     for (const el of r.querySelectorAll('*')) {
-      if (el.classList && el.classList.contains('bk-tab')) { found.push(el); }
+      if (el.classList && el.classList.contains('rv-tab')) { found.push(el); }
       if (el.shadowRoot) { walk(el.shadowRoot); }
     }
   };
@@ -156,7 +160,7 @@ def compare_upload_of_a_markup_name(browser, base):
                     "buffer": dump_vehicle(Coach.paper()).encode("utf-8")}])
         label = f"File: {MARKUP_FILE_NAME}"
         page.wait_for_timeout(2000)  # the upload's round trip (the Compare widget joins the page with its tab)
-        page.locator(".bk-tab", has_text="Compare").first.click()
+        page.locator(".rv-tab", has_text="Compare").first.click()
         wait_for(lambda: any("File:" in o for o in (page.evaluate(_COMPARE_OPTIONS_JS) or {}).get("options", [])),
                  "the uploaded file never became a Compare choice", 30)
         choices = page.locator(".rv-w-compare .choices").first

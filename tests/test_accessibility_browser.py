@@ -9,14 +9,13 @@ from __future__ import annotations
 import json
 
 import pytest
-from browser_pages import READY_JS, axe_violations
+from browser_pages import ACTIVE_TAB_JS, READY_JS, axe_violations
 
 from dashboards.dashboard import TAB_NAMES, TAB_VIEWS
 from dashboards.testing import wait_for
 
 pytestmark = pytest.mark.browser
 
-ACTIVE_JS = "() => [...Bokeh.documents[0].all_models].find(m => m.css_classes && m.css_classes.includes('rv-tabs')).active"
 
 
 def test_no_serious_violation_on_any_tab(browser, server, axe_path):
@@ -28,8 +27,8 @@ def test_no_serious_violation_on_any_tab(browser, server, axe_path):
         page.wait_for_timeout(500)
         found = {}
         for i, name in enumerate(TAB_NAMES):
-            page.locator(".bk-tab", has_text=name).first.click()
-            wait_for(lambda: page.evaluate(ACTIVE_JS) == i, f"tab {name!r} did not open")
+            page.locator(".rv-tab", has_text=name).first.click()
+            wait_for(lambda: page.evaluate(ACTIVE_TAB_JS) == i, f"tab {name!r} did not open")
             page.wait_for_timeout(2500 if TAB_VIEWS[i] in (("uncertainty",), ("compare",)) else 1200)
             violations = axe_violations(page, axe_path)
             if violations:

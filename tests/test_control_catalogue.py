@@ -15,7 +15,7 @@ def test_every_control_refuses_every_bad_value_clearly():
                               f"{c['message'][:120]}" for c in bad[:25])
     kinds = {r["widget"] for r in rows if r["tried"]}
     # the walk reached the sidebar, the tabs, Compare, Uncertainty, the motion player and the upload
-    assert {"Select", "MultiChoice", "Player", "FileInput", "Tabs", "CardControl (slider)", "CardControl (choice)",
+    assert {"Select", "MultiChoice", "Player", "FileInput", "TabBar", "CardControl (slider)", "CardControl (choice)",
             "CardControl (number)", "CardControl (check)", "CardControl (range)", "CardControl (select)"} <= kinds, kinds
     # every control of the sidebar's cards and of the Uncertainty tab's, reached through its card's page element
     on_cards = {r["control"] for r in rows if r["widget"].startswith("CardControl") and r["tried"]}

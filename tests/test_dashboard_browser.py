@@ -67,7 +67,7 @@ class Session:
         return drag_slider(self.page, f"rv-w-{key}", dx)
 
     def open_tab(self, name):
-        self.page.locator(".bk-tab", has_text=name).first.click()
+        self.page.locator(".rv-tab", has_text=name).first.click()
 
     def wait(self, cond, message, timeout=15.0):
         wait_for(cond, message, timeout)

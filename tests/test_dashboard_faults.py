@@ -103,9 +103,9 @@ def test_next_valid_move_works_after_a_refusal(dash):
 
 @pytest.mark.parametrize("value", [None, "abc", [1, 2]])
 def test_document_patch_bokeh_refuses_gives_a_message(dash, value, caplog):
-    """What a modified page can send as a PATCH-DOC: Bokeh's validation of the tab bar's index refuses it."""
+    """What a modified page can send as a PATCH-DOC: the tab bar's index (on its page element's data model) refused."""
     tabs = dash.tabs
-    m = model(tabs)
+    m = model(tabs).data
     sent = []
     dash.doc.on_change(lambda e: sent.append((getattr(e, "model", None), getattr(e, "attr", None),
                                               getattr(e, "new", None))))

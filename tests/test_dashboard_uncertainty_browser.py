@@ -59,7 +59,7 @@ def _external(page):
 
 def test_uncertainty_tab_renders_offline_and_follows_a_spread(page):
     assert page.evaluate(HIST_JS, "uncertainty:CVS_hist") is None  # hidden tab: not in the page
-    page.locator(".bk-tab", has_text="Uncertainty").first.click()
+    page.locator(".rv-tab", has_text="Uncertainty").first.click()
     _wait(lambda: (page.evaluate(HIST_JS, "uncertainty:CVS_hist") or {}).get("top") and
           sum(page.evaluate(HIST_JS, "uncertainty:CVS_hist")["top"]) > 0, "the CVS histogram did not render",
           60)  # the first view imports HoloViews (~5 s on an idle 2-core machine) and runs the analysis
@@ -111,7 +111,7 @@ def test_another_session_is_served_while_the_analysis_runs(page, browser):
     """One session recomputes a heavy analysis (65,536 samples, 4,096 for V2, 1,024 V2 Sobol' base samples);
     a second session's slider move is answered before that analysis is shown (the server's event loop is
     not held: so large a CVS part is computed in the worker process too)."""
-    page.locator(".bk-tab", has_text="Uncertainty").first.click()
+    page.locator(".rv-tab", has_text="Uncertainty").first.click()
     _wait(lambda: _ms(page) is not None and _v2(page) and sum(_v2(page)) > 0, "the first analysis was not shown", 60)
     _wait(lambda: page.locator("[data-p180]").count() > 0, "P(180° roll) was not shown", 30)
     other = browser.new_page(viewport={"width": 1400, "height": 1000})

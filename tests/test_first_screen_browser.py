@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from dashboards.dashboard import TAB_NAMES
-from browser_pages import SET_JS, VALUE_JS, open_page
+from browser_pages import ACTIVE_TAB_JS, SET_JS, VALUE_JS, open_page
 from dashboards.testing import wait_for
 
 pytestmark = pytest.mark.browser
@@ -18,7 +18,6 @@ SHOWN_JS = """() => {
   return JSON.stringify([drawing.text, verdict.text]);
 }"""
 DRAWING = ".rv-cross-section svg[role=img]"
-TABS_ACTIVE_JS = "() => [...Bokeh.documents[0].all_models].find(m => m.css_classes && m.css_classes.includes('rv-tabs')).active"
 # the focused element, through the shadow roots
 FOCUSED_JS = """() => { let a = document.activeElement;
   while (a && a.shadowRoot && a.shadowRoot.activeElement) { a = a.shadowRoot.activeElement; }
@@ -105,12 +104,12 @@ def test_keyboard_alone_switches_every_tab(page):
         wait_for(lambda: (page.evaluate(FOCUSED_JS) or [None, None])[1] == TAB_NAMES[i],
                  f"ArrowRight did not move the focus to {TAB_NAMES[i]!r}")
         page.keyboard.press("Enter" if i % 2 else " ")
-        wait_for(lambda: page.evaluate(TABS_ACTIVE_JS) == i, f"Enter/Space did not open tab {TAB_NAMES[i]!r}")
+        wait_for(lambda: page.evaluate(ACTIVE_TAB_JS) == i, f"Enter/Space did not open tab {TAB_NAMES[i]!r}")
         wait_for(lambda: page.evaluate(FOCUSED_JS)[2] == "true", "the opened tab is not marked selected")
         page.wait_for_timeout(1200)  # the tab's contents arrive (and the tab bar is rebuilt) before the next key
     page.keyboard.press("Home")
     page.keyboard.press("Enter")
-    wait_for(lambda: page.evaluate(TABS_ACTIVE_JS) == 0, "Home + Enter did not go back to the first tab")
+    wait_for(lambda: page.evaluate(ACTIVE_TAB_JS) == 0, "Home + Enter did not go back to the first tab")
 
 
 def test_a_phone_does_not_scroll_sideways(browser, server, artifacts_dir):

@@ -45,7 +45,7 @@ LAYERS = (
                               "dashboards.uncertainty_charts", "dashboards.uncertainty_data", "dashboards.uncertainty_view",
                               "dashboards.cross_section_figure", "dashboards.tilt_figure", "dashboards.downloads",
                               "dashboards.report_embed", "dashboards.glossary_view", "dashboards.energy_bars",
-                              "dashboards.control_card")),
+                              "dashboards.control_card", "dashboards.tab_bar")),
     ("documents", ("dashboards.report", "dashboards.fleet_report")),
     ("the dashboard's views", ("dashboards.dashboard_common", "dashboards.first_screen", "dashboards.tab_views",
                                "dashboards.compare_tab", "dashboards.vehicle_card", "dashboards.page_layout")),

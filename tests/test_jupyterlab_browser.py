@@ -248,7 +248,7 @@ def test_the_dashboard_cell_has_the_served_pages_keyboard_tabs_and_names(noteboo
                  "no dashboard tab bar in the outputs", timeout=30)
     _wait(lambda: all(t[0] == "tab" for t in page.evaluate(DASHBOARD_TABS_JS) if t[2] in TAB_NAMES),
           f"the dashboard's tab headers have no role=tab: {tabs}", timeout=20)
-    first = page.locator(".jp-OutputArea-output .bk-tab", has_text=TAB_NAMES[0]).last
+    first = page.locator(".jp-OutputArea-output .rv-tab", has_text=TAB_NAMES[0]).last
     first.scroll_into_view_if_needed()
     first.focus()
     assert page.evaluate(FOCUSED_TAB_JS)[:2] == ["tab", TAB_NAMES[0]]

@@ -1,4 +1,4 @@
-"""The tab bar wraps (dashboards.accessibility.TABS_CSS): at every page width every tab header is inside the
+"""The tab bar wraps (dashboards.tab_bar.TAB_BAR_CSS): at every page width every tab header is inside the
 viewport, shown whole (its text not cut), and reachable with the mouse (the point at its centre is that header)."""
 from __future__ import annotations
 
@@ -13,7 +13,7 @@ HEADERS_JS = ("() => { " + TAB_HEADERS_FN + """
   const found = tabHeaders(document);
   return found.map(el => {
     const r = el.getBoundingClientRect();
-    const label = el.querySelector('.bk-tab-title') || el;
+    const label = el.querySelector('.rv-tab') || el;
     let hit = el.getRootNode().elementFromPoint(r.x + r.width / 2, r.y + r.height / 2);
     return {text: el.textContent.trim(), x: r.x, y: r.y, right: r.right, width: r.width, height: r.height,
             cut: label.scrollWidth > label.clientWidth + 1 || el.scrollWidth > el.clientWidth + 1,

@@ -115,11 +115,11 @@ def test_the_file_input_stays_inside_its_card(page):
 
 def test_the_equations_use_a_math_font_with_stretchy_brackets(page):
     """Panel's KaTeX shows MathML with no KaTeX fonts offline: the equations ask for a system math font."""
-    page.locator(".bk-tab", has_text="Equations").first.click()
+    page.locator(".rv-tab", has_text="Equations").first.click()
     wait_for(lambda: page.locator(".rv-eq math").count() > 5, "the equations did not render")
     family = page.locator(".rv-eq math").first.evaluate("(m) => getComputedStyle(m).fontFamily")
     assert family.startswith("math")
-    page.locator(".bk-tab").first.click()
+    page.locator(".rv-tab").first.click()
 
 
 def test_the_trip_energy_bars_follow_the_sliders(page):
