@@ -126,7 +126,7 @@ class RolloverDashboard(pn.viewable.Viewer):
         self.param.watch(self._on_preset, "preset")
         self.refresh(all_tabs=not sch.lazy)
         sch.initial = False
-        for part in [self._layout, *self.tab_panels]:  # every control without its own checks (lazy tabs: on opening)
+        for part in [self._layout, *self.tab_panels.values()]:  # every control without its checks (lazy tabs: on opening)
             self.input_guard.cover(part)
 
     # ---- construction ---------------------------------------------------------------------------
@@ -223,19 +223,18 @@ class RolloverDashboard(pn.viewable.Viewer):
                                    label="Download report", color="primary", css_classes=["rv-w-report"], width=170)
 
     def _build_layout(self):
-        #: What each tab shows, by tab index: a Column (in a server session filled on the tab's first view).
-        self.tab_panels = panels = []
-        for i, keys in TAB_VIEWS.items():
+        #: What each tab shows, by tab index: a Column (in a server session made on the tab's first view).
+        self.tab_panels = {}
+        for i in TAB_VIEWS:
             if self.scheduler.lazy and i != 0:
-                panel = pn.Column(sizing_mode="stretch_width", min_height=300, stylesheets=[NARROW_CSS])
-                self.scheduler.defer_tab(i, panel, lambda _k=keys: self._tab_items(_k))
+                self.scheduler.defer_tab(i, lambda _i=i: self._build_tab(_i))
             else:
-                panel = pn.Column(*self._tab_items(keys), sizing_mode="stretch_width", stylesheets=[NARROW_CSS])
-            panels.append(panel)
+                self._build_tab(i)
         self.tabs = tabs = TabBar(TAB_NAMES, css_classes=["rv-tabs"])
         # the open tab's panel; a tab's panel joins on its first opening and then hides and shows itself
         # (the page holds only the tabs seen, and a tab seen before comes back without a new document part)
-        self._open_panels = pn.Column(panels[0], sizing_mode="stretch_width", margin=0, stylesheets=[NARROW_CSS])
+        self._open_panels = pn.Column(self.tab_panels[0], sizing_mode="stretch_width", margin=0,
+                                      stylesheets=[NARROW_CSS])
         tabs.param.watch(self._on_tab, "active")
         self.input_guard.add(tabs, {"active": C.index_check("Tab", lambda: len(tabs))})
         self.report_button = self._report_button()
@@ -246,6 +245,10 @@ class RolloverDashboard(pn.viewable.Viewer):
         return L.page(L.header(self.report_button), [tabs, self._open_panels],
                       [self.speed_table.table, self.speed_table.standards, self.engine_view],
                       side, [self.input_message, self.validity.alert, self.url_check])
+
+    def _build_tab(self, tab):
+        self.tab_panels[tab] = pn.Column(*self._tab_items(TAB_VIEWS[tab]), sizing_mode="stretch_width",
+                                         stylesheets=[NARROW_CSS])
 
     def _tab_items(self, keys):
         """What one tab shows, in order: its Column holds them directly (each layout level is a Panel
@@ -436,9 +439,9 @@ class RolloverDashboard(pn.viewable.Viewer):
     def _on_tab(self, event):
         self.cross_section_view.active = self.verdict_view.active = event.new == 0
         self.uncertainty_view.active = self._uncertainty_embedded or event.new == UNCERTAINTY_TAB
-        panel = self.tab_panels[event.new]
         with pn.io.hold():
             self.scheduler.tab_opened(event.new)  # (built on its first view, before it joins the page)
+            panel = self.tab_panels[event.new]
             shown = self._open_panels
             if all(p is not panel for p in shown.objects):
                 shown.objects = [*shown.objects, panel]

@@ -79,7 +79,7 @@ class Scheduler:
         self._tab_of = {}  # id(view) -> tab index
         self._deferred = set()  # id(view) of the views computed a tick after the plots
         self._stale = set()  # id(view)
-        self._unbuilt = {}  # tab index -> (placeholder Column, builder of its objects)
+        self._unbuilt = {}  # tab index -> the builder of its contents
         self._suspend = 0
         self._pending_refresh = False
         self._defer_text = False
@@ -215,16 +215,14 @@ class Scheduler:
                 self.refresh()
 
     # ---- tabs built on their first view ---------------------------------------------------------
-    def defer_tab(self, tab, placeholder, build):
-        """Tab ``tab`` shows ``placeholder`` (a Column) until :meth:`ensure_tab` fills it with ``build()``."""
-        self._unbuilt[tab] = (placeholder, build)
+    def defer_tab(self, tab, build):
+        """Tab ``tab`` is built by ``build()`` on its first view (:meth:`ensure_tab`), not before."""
+        self._unbuilt[tab] = build
 
     def ensure_tab(self, tab):
-        entry = self._unbuilt.pop(tab, None)
-        if entry is not None:
-            placeholder, build = entry
-            placeholder.objects = build()
-            placeholder.min_height = None
+        build = self._unbuilt.pop(tab, None)
+        if build is not None:
+            build()
 
     def is_built(self, tab):
         return tab not in self._unbuilt

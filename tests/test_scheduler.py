@@ -118,14 +118,12 @@ def test_a_tab_is_built_on_its_first_view():
     import panel as pn
 
     sch = S.Scheduler(lambda: 0)
-    placeholder = pn.Column(min_height=300)
     built = []
-    sch.defer_tab(2, placeholder, lambda: built.append(1) or [pn.pane.HTML("contents")])
-    assert not sch.is_built(2) and placeholder.objects == []
+    sch.defer_tab(2, lambda: built.append(pn.pane.HTML("contents")))
+    assert not sch.is_built(2) and built == []
     sch.tab_opened(2)
     sch.tab_opened(2)
-    assert built == [1] and sch.is_built(2) and placeholder.min_height is None
-    assert placeholder.objects[0].object == "contents"
+    assert len(built) == 1 and sch.is_built(2) and built[0].object == "contents"
 
 
 def test_the_dashboard_is_a_composition_of_views():
