@@ -153,11 +153,9 @@ class EngineCheckView(pn.viewable.Viewer):
         self.button = pn.widgets.Button(label="Check against a physics engine (MuJoCo)", color="default",
                                         css_classes=["rv-w-engine"], width=300)
         self.button.on_click(self.run)
-        self.spinner = pn.indicators.LoadingSpinner(value=False, visible=False, size=22, css_classes=["rv-engine-spin"])
-        self.stage_pane = pn.pane.HTML("", css_classes=["rv-engine-stage"], margin=(5, 10))
-        self.table = pn.pane.HTML("", sizing_mode="stretch_width", css_classes=["rv-engine-table"])
-        # the spinner, the stage and the table join the layout when there is something to show: a
-        # served session that never runs the check does not build them (fewer Bokeh models)
+        # the spinner, the stage and the table are made and join the layout when there is something to
+        # show: a served session that never runs the check does not build them (fewer objects and models)
+        self.spinner = self.stage_pane = self.table = None
         self._layout = pn.Column(self.button, sizing_mode="stretch_width", css_classes=["rv-engine"])
         self.scenario.coach.param.watch(self._on_vehicle, list(COACH_PARAMETERS))
 
@@ -209,7 +207,11 @@ class EngineCheckView(pn.viewable.Viewer):
         return self._done.wait(timeout)
 
     def _reveal(self):
-        if len(self._layout.objects) == 1:  # the button alone
+        if self.table is None:  # the button alone
+            self.spinner = pn.indicators.LoadingSpinner(value=False, visible=False, size=22,
+                                                        css_classes=["rv-engine-spin"])
+            self.stage_pane = pn.pane.HTML("", css_classes=["rv-engine-stage"], margin=(5, 10))
+            self.table = pn.pane.HTML("", sizing_mode="stretch_width", css_classes=["rv-engine-table"])
             self._layout.objects = [pn.Row(self.button, self.spinner, self.stage_pane), self.table]
 
     def _apply(self, status=None, stage=None, result=None, signature=None):
@@ -237,5 +239,6 @@ class EngineCheckView(pn.viewable.Viewer):
 
     def _on_vehicle(self, *events):
         if self.result is not None and not self.stale and _signature(self.scenario.coach) != self._signature:
+            self._reveal()
             self.stale = True
             self._render_table()
