@@ -58,7 +58,7 @@ from .accessibility import ALERT_CSS, NARROW_CSS, install_page, notebook_script
 from .background import background_download
 from .compare_tab import CompareView
 from .tab_bar import TabBar
-from .dashboard_common import (CONTROL_NOTES, CSS, DEFERRED_VIEWS, TAB_NAMES, TAB_VIEWS,  # noqa: F401
+from .dashboard_common import (CONTROL_NOTES, CSS, DEFERRED_VIEWS, LazyMessage, TAB_NAMES, TAB_VIEWS,  # noqa: F401
                                UNCERTAINTY_TAB, _PRESET_PARAMS)
 from .engine_view import EngineCheckView
 from .first_screen import CrossSectionView, SweepControl, VerdictView
@@ -163,10 +163,11 @@ class RolloverDashboard(pn.viewable.Viewer):
     def _build_controls(self):
         """The controls from the parameter declarations, each guarded (:class:`dashboards.controls.InputGuard`)."""
         s, c, v = self.scenario, self.coach, self.vehicle
-        self.input_message = pn.pane.Alert("", alert_type="warning", stylesheets=[ALERT_CSS], visible=False,
-                                           sizing_mode="stretch_width", css_classes=["rv-input-message"])
-        self.url_check = pn.pane.Alert("", alert_type="warning", stylesheets=[ALERT_CSS], visible=False,
-                                       sizing_mode="stretch_width", css_classes=["rv-url-check"])
+        def warning(css_class):
+            return LazyMessage(lambda: pn.pane.Alert("", alert_type="warning", stylesheets=[ALERT_CSS], visible=False,
+                                                     sizing_mode="stretch_width", css_classes=[css_class]))
+
+        self._input_message, self._url_check = warning("rv-input-message"), warning("rv-url-check")
         self.input_guard = guard = C.InputGuard(self._show_input_message)
         w = self.widgets = {"preset": v.preset, "reset": v.reset, "vehicle_download": v.download,
                             "vehicle_upload": v.upload, "compare": self.compare_view.choice}
@@ -244,7 +245,7 @@ class RolloverDashboard(pn.viewable.Viewer):
         self.control_cards = {k: card for card in cards for k in card.keys}
         return L.page(L.header(self.report_button), [tabs, self._open_panels],
                       [self.speed_table.table, self.speed_table.standards, self.engine_view],
-                      side, [self.input_message, self.validity.alert, self.url_check])
+                      side, [self._input_message, self.validity.message_slot, self._url_check])
 
     def _build_tab(self, tab):
         self.tab_panels[tab] = pn.Column(*self._tab_items(TAB_VIEWS[tab]), sizing_mode="stretch_width",
@@ -354,13 +355,21 @@ class RolloverDashboard(pn.viewable.Viewer):
         return DL.family_csv(key, data)
 
     # ---- messages -------------------------------------------------------------------------------
+    @property
+    def input_message(self):
+        """The message of a refused value (a pane made on first use)."""
+        return self._input_message.pane
+
+    @property
+    def url_check(self):
+        """The message on a shared link's values (a pane made on first use)."""
+        return self._url_check.pane
+
     def _show_input_message(self, text):
-        self.input_message.object = html.escape(text)
-        self.input_message.visible = bool(text)
+        self._input_message.show(html.escape(text))
 
     def show_url_messages(self, messages):
-        self.url_check.object = "<br>".join(html_text(m) for m in messages)
-        self.url_check.visible = bool(messages)
+        self._url_check.show("<br>".join(html_text(m) for m in messages))
 
     def show_vehicle_message(self, text):
         """Show (or, with "", hide) the one-line message of the vehicle file widgets."""

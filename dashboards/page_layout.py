@@ -8,7 +8,7 @@ from rollover.parameters import PARAMETERS
 
 from . import controls as C
 from .accessibility import LAYOUT_CSS, WRAP_CSS
-from .dashboard_common import CONTROL_NOTES, CSS
+from .dashboard_common import CONTROL_NOTES, CSS, LazyMessage
 from .control_card import ControlCard
 from .glossary_view import AboutView
 
@@ -22,11 +22,11 @@ _CARD = dict(sizing_mode="stretch_width", margin=(4, 4), header_background="#f3f
 
 
 def placed_when_shown(container, after, *panes):
-    """Put ``panes`` (messages, hidden at first) into ``container`` after ``after`` only when each is
-    first made visible, in the given order. A served session whose messages never show does not
-    build them (fewer Bokeh models per session); once placed, a pane stays and hides and shows itself. (Not an
-    empty Column to hold them: Bokeh warns about an empty layout.)"""
-    rank = {id(q): r for r, q in enumerate(panes)}
+    """Put ``panes`` (messages, hidden at first; a pane or a :class:`~dashboards.dashboard_common.LazyMessage`)
+    into ``container`` after ``after`` only when each is first made visible, in the given order. A served
+    session whose messages never show does not build them (fewer Bokeh models per session); once placed, a
+    pane stays and hides and shows itself. (Not an empty Column to hold them: Bokeh warns about an empty layout.)"""
+    rank = {}
 
     def place(pane):
         objects = list(container.objects)
@@ -40,10 +40,17 @@ def placed_when_shown(container, after, *panes):
         if event.new and all(o is not event.obj for o in container.objects):
             place(event.obj)
 
-    for pane in panes:
+    def watch(pane, r):
+        rank[id(pane)] = r
         if pane.visible:
             place(pane)
         pane.param.watch(on_visible, "visible")
+
+    for r, pane in enumerate(panes):
+        if isinstance(pane, LazyMessage):
+            pane.when_made(lambda made, _r=r: watch(made, _r))
+        else:
+            watch(pane, r)
 
 
 def control_cards(widgets):
@@ -68,7 +75,7 @@ def sidebar(vehicle, preset_note, cards):
     then the control ``cards`` (:func:`control_cards`)."""
     files = vehicle.files_row()
     card = pn.Card(vehicle.preset, preset_note, vehicle.reset, files, vehicle.notes_pane, title="Vehicle", **_CARD)
-    placed_when_shown(card, files, vehicle.message)
+    placed_when_shown(card, files, vehicle.message_slot)
     return pn.Column(card, *cards, width=340, scroll=True, css_classes=["rv-sidebar"], margin=(0, 8, 0, 0))
 
 

@@ -23,7 +23,7 @@ from rollover.outcome import outcome_predicate
 
 from . import figures as F
 from .accessibility import ALERT_CSS, WRAP_CSS
-from .dashboard_common import CONTROL_NOTES, CSS, _html
+from .dashboard_common import CONTROL_NOTES, CSS, LazyMessage, _html
 from .data import critical_speed_data
 from .sections import EQUATIONS, MATH_CSS, paper_check_html
 from .tables import notes_html, speed_table_html, standards_html
@@ -236,18 +236,21 @@ class ValidityView(pn.viewable.Viewer):
 
     def __init__(self, **params):
         super().__init__(**params)
-        self.alert = pn.pane.Alert("", alert_type="danger", visible=False, sizing_mode="stretch_width",
-                                   css_classes=["rv-check"])
+        self.message_slot = LazyMessage(lambda: pn.pane.Alert("", alert_type="danger", visible=False,
+                                                         sizing_mode="stretch_width", css_classes=["rv-check"]))
+
+    @property
+    def alert(self):
+        """The message pane (made on first use)."""
+        return self.message_slot.pane
 
     def update(self):
         try:
             self.scenario.coach.check()
         except ValueError as exc:
-            self.alert.object = invalid_combination_note(exc)
-            self.alert.visible = True
+            self.message_slot.show(invalid_combination_note(exc))
         else:
-            if self.alert.visible:
-                self.alert.visible = False
+            self.message_slot.show("")
 
     def __panel__(self):
         return self.alert

@@ -17,7 +17,7 @@ from rollover.notes import assumption_note
 
 from . import vehicle_io as VIO
 from .accessibility import FILE_INPUT_CSS
-from .dashboard_common import _html
+from .dashboard_common import LazyMessage, _html
 from .tables import html_text, vehicle_notes_html
 
 __all__ = ["VehicleCard"]
@@ -56,8 +56,8 @@ class VehicleCard(pn.viewable.Viewer):
                                            stylesheets=[FILE_INPUT_CSS])
         self._on_file = on_file
         self.upload.param.watch(self._on_upload, "value")
-        self.message = pn.pane.Alert("", alert_type="danger", visible=False, sizing_mode="stretch_width",
-                                     css_classes=["rv-vehicle-message"])
+        self.message_slot = LazyMessage(lambda: pn.pane.Alert("", alert_type="danger", visible=False,
+                                                          sizing_mode="stretch_width", css_classes=["rv-vehicle-message"]))
         self.notes_pane = _html("rv-vehicle-notes", margin=(0, 10))
         self.notes_pane.object = self.notes_text()
 
@@ -81,10 +81,14 @@ class VehicleCard(pn.viewable.Viewer):
         if self.notes_pane.object != text:
             self.notes_pane.object = text
 
+    @property
+    def message(self):
+        """The vehicle file widgets' message (a pane made on first use)."""
+        return self.message_slot.pane
+
     def show_message(self, text):
         """Show (or, with "", hide) the one-line message of the vehicle file widgets."""
-        self.message.object = html_text(text)
-        self.message.visible = bool(text)
+        self.message_slot.show(html_text(text))
 
     def vehicle_file(self):
         """The "Download vehicle" callback: the current vehicle as a vehicle file (JSON)."""
