@@ -208,6 +208,27 @@ export function render({ model, el }) {
     return {row, show, control: {set: (v) => { show(v); send(item.key, v) }}}
   }
 
+  function button(item) {
+    const row = element("div", `rv-button rv-w-${item.key}`)
+    const b = element("button", null, item.label)
+    b.type = "button"
+    b.addEventListener("click", () => { send(item.key, true) })
+    row.append(b)
+    return {row, show: () => {}, control: {set: () => { send(item.key, true) }}}
+  }
+
+  function note_only(item) {
+    return {row: element("div", `rv-note-only rv-w-${item.key}`), show: () => {}, control: {}}
+  }
+
+  function extra(item) {
+    // the card's extra page element (model.extra, a Panel object drawn by its own view)
+    const row = element("div", `rv-extra rv-w-${item.key}`)
+    const child = model.get_child("extra")
+    if (child != null) { row.append(child) }
+    return {row, show: () => {}, control: {}}
+  }
+
   let numbers = null  // consecutive number boxes share one line
   for (const item of model.items) {
     const body = bodies[item.group || 0]
@@ -218,7 +239,7 @@ export function render({ model, el }) {
       made = number(item, numbers)
     } else {
       numbers = null
-      made = {slider, choice, check, range: range_pair, select}[item.kind](item)
+      made = {slider, choice, check, range: range_pair, select, button, note: note_only, extra}[item.kind](item)
       body.append(made.row)
     }
     if (item.note) {
@@ -227,6 +248,7 @@ export function render({ model, el }) {
     }
     made.item = item
     rows[item.key] = made
+    if (item.kind === "note" || item.kind === "extra") { continue }
     const entries = registry[item.key] || (registry[item.key] = [])
     entries.push({el: made.row, get: () => model.values[item.key], ...made.control})
   }

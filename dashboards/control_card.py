@@ -20,7 +20,7 @@ import logging
 import re
 
 import param
-from panel.custom import JSComponent
+from panel.custom import Child, JSComponent
 
 from rollover.resources import read_asset_text
 
@@ -62,6 +62,11 @@ CONTROL_CARD_CSS = """
 .rv-choice-button:last-child { border-radius: 0 4px 4px 0; }
 .rv-choice-button.rv-active { background: #0b5cad; color: #fff; border-color: #0b5cad; }
 .rv-checkbox { display: flex; align-items: center; gap: 6px; font-size: 13px; color: #1a1a1a; }
+.rv-button, .rv-note-only { margin: 2px 10px 8px 10px; }
+.rv-extra { margin: 0 5px 4px 5px; }
+.rv-button button { width: 100%; box-sizing: border-box; font: inherit; font-size: 13px; padding: 5px 8px; border: 1px solid #767676;
+                    border-radius: 4px; background: #fff; color: #1a1a1a; cursor: pointer; }
+.rv-button button:hover { background: #f3f5f8; }
 .rv-card :focus-visible { outline: 2px solid #0b5cad; outline-offset: 2px; }
 .rv-ctl-note { color: #595959; font-size: 11px; margin: 2px 0 0 0; line-height: 1.25; }
 """
@@ -78,10 +83,11 @@ def _decimals(number_format):
 
 
 def control_item(key, kind, widget, key_step=None, note=None):
-    """What the page needs to draw control ``key`` of ``kind`` ("slider", "number", "range", "choice", "select"
-    or "check"),
-    whose value ``widget`` (a Panel widget, in its display unit) holds; ``note``: the key of its note."""
-    label = widget.name or key
+    """What the page needs to draw control ``key`` of ``kind`` ("slider", "number", "range", "choice", "select",
+    "check" or "button"), whose value ``widget`` (a Panel widget, in its display unit) holds; ``note``: the key
+    of its note. Two kinds hold no value (``widget`` None): "note" (a note on its own) and "extra" (the card's
+    ``extra`` page element, e.g. file buttons)."""
+    label = key if widget is None else (widget.label if kind == "button" else widget.name) or key
     item = dict(key=key, kind=kind, label=label, note=note)
     if kind == "slider":
         fmt = widget.format if isinstance(widget.format, str) else ""
@@ -111,6 +117,7 @@ class ControlCard(JSComponent):
     """
 
     titles = param.List(default=[], item_type=str, doc="The cards' titles, in page order.")
+    extra = Child(doc="A page element drawn where the control of kind \"extra\" stands (e.g. file buttons).")
     items = param.List(default=[], doc="One dict per control (:func:`control_item`) with its card's index "
                                        "(``group``), in page order.")
     values = param.Dict(default={}, doc="Control key -> the value held as the page shows it (a slider's or box's "
@@ -127,7 +134,7 @@ class ControlCard(JSComponent):
         params.setdefault("margin", 0)
         groups = [(title, controls)] if groups is None else list(groups)
         every = [control for _, controls in groups for control in controls]
-        self.widgets = {key: widget for key, _, widget, *_ in every}
+        self.widgets = {key: widget for key, _, widget, *_ in every if widget is not None}
         self._kinds = {key: kind for key, kind, *_ in every}
         items = [dict(control_item(key, kind, widget, *rest), group=i)
                  for i, (_, controls) in enumerate(groups) for key, kind, widget, *rest in controls]
@@ -153,6 +160,8 @@ class ControlCard(JSComponent):
 
     def _shown(self, key):
         """The value of control ``key`` as the page shows it (the widget's own Bokeh property)."""
+        if self._kinds[key] == "button":
+            return None
         widget, prop = self.widgets[key], _PROPERTY[self._kinds[key]]
         return compat.widget_properties(widget, {"value": widget.value}).get(prop)
 
@@ -169,6 +178,15 @@ class ControlCard(JSComponent):
         if widget is None:
             log.warning("a control card got a value for an unknown control %r", key)
             self.revision += 1
+            return
+        if self._kinds[key] == "button":  # a press is sent as true; anything else goes to the widget's checks
+            try:
+                if value is True:
+                    widget.clicks += 1
+                else:
+                    compat.client_change(widget, {"clicks": value})
+            finally:
+                self.revision += 1
             return
         if self._kinds[key] == "range" and isinstance(value, list) and len(value) == 2:
             value = tuple(value)  # (JSON has no tuples; a range widget takes one)

@@ -36,7 +36,7 @@ from . import panel_compat as compat
 __all__ = ["SLIDERS", "KmhSlider", "slider", "choice", "duration_input", "INERTIA_OPTIONS", "InputGuard",
            "number_check", "index_check", "option_check", "slider_checks", "label_name_unit", "sliders_of",
            "declaration", "sidebar_cards", "duration_check", "DURATION_ORDER",
-           "bounded_number_check", "range_check", "upload_check", "widget_checks", "UNCHECKED_WIDGETS", "control_name"]
+           "bounded_number_check", "range_check", "upload_check", "press_check", "widget_checks", "UNCHECKED_WIDGETS", "control_name"]
 
 log = logging.getLogger(__name__)
 
@@ -229,6 +229,12 @@ def control_name(widget):
 
 #: Widgets that send no value a check could refuse (clicks are events; text is display only).
 UNCHECKED_WIDGETS = (pn.widgets.Button, pn.widgets.FileDownload, pn.widgets.StaticText)
+
+
+def press_check(label):
+    """The check of a button a control card draws (:class:`~dashboards.control_card.ControlCard`): its page
+    sends a press as ``true``, which never reaches a check; any other value is refused, naming the button."""
+    return lambda v: f"{label}: a press of the button is expected (got {v!r})"
 
 
 def widget_checks(widget, label=None, bounds=None):

@@ -137,12 +137,13 @@ class RolloverDashboard(pn.viewable.Viewer):
             self.families[key].build()
         self.validity = ValidityView(scenario=s)
         self.speed_table = SpeedTableView(scenario=s)
-        self.control_notes = ControlNotes(scenario=s, in_cards=[k for k in CONTROL_NOTES if k != "preset"])
         self.paper_view = PaperCheckView(scenario=s)
         self.equations = EquationsView()
         self.vehicle = VehicleCard(pn.widgets.Select.from_param(self.param.preset, css_classes=["rv-w-preset"],
                                                                 sizing_mode="stretch_width"),
                                    self.reset, self.load_vehicle_file, origin=self.preset, scenario=s)
+        self.control_notes = ControlNotes(scenario=s, in_cards=CONTROL_NOTES,
+                                          more={"vehicle_notes": self.vehicle.notes_text})
         self.compare_view = CompareView(self.vehicle.uploaded, scenario=s, **fig)
         if not sch.lazy:
             self.compare_view.build()
@@ -158,7 +159,7 @@ class RolloverDashboard(pn.viewable.Viewer):
         for tab, keys in TAB_VIEWS.items():
             for key in keys:
                 sch.add(by_key[key], tab, deferred=key in DEFERRED_VIEWS)
-        sch.always += [self.validity, self.speed_table, self.control_notes, self.vehicle]
+        sch.always += [self.validity, self.speed_table, self.control_notes]
 
     def _build_controls(self):
         """The controls from the parameter declarations, each guarded (:class:`dashboards.controls.InputGuard`)."""
@@ -186,6 +187,7 @@ class RolloverDashboard(pn.viewable.Viewer):
                 guard.add(w[spec.name], {"value": check, "value_throttled": check})
         w["log_x"] = pn.widgets.Checkbox.from_param(self.param.log_x, css_classes=["rv-w-log_x"])
         guard.add(v.preset, {"value": C.option_check(self.param.preset.label, lambda: v.preset.labels)})
+        guard.add(v.reset, {"clicks": C.press_check(v.reset.label)})
         guard.add(w["log_x"], C.widget_checks(w["log_x"]))
         choice = self.compare_view.choice
         guard.add(choice, {"value": C.choices_check("Vehicles to compare", lambda: choice.options, CV.MAX_VEHICLES)})
@@ -239,8 +241,8 @@ class RolloverDashboard(pn.viewable.Viewer):
         tabs.param.watch(self._on_tab, "active")
         self.input_guard.add(tabs, {"active": C.index_check("Tab", lambda: len(tabs))})
         self.report_button = self._report_button()
-        cards = self.control_notes.cards = L.control_cards(self.widgets)  # the notes go to their cards
-        side = L.sidebar(self.vehicle, self.control_notes.notes["preset"], cards)
+        cards = self.control_notes.cards = L.control_cards(self.widgets, self.vehicle)  # the notes go to their cards
+        side = L.sidebar(cards)
         #: Control key -> the :class:`~dashboards.control_card.ControlCard` that shows it on the page.
         self.control_cards = {k: card for card in cards for k in card.keys}
         return L.page(L.header(self.report_button), [tabs, self._open_panels],
@@ -388,7 +390,7 @@ class RolloverDashboard(pn.viewable.Viewer):
         with self.batch(), param.parameterized.batch_call_watchers(self.coach), param.edit_constant(self.coach):
             self.coach.param.update(name=coach.name, **{k: getattr(coach, k) for k in _PRESET_PARAMS})
         self.vehicle.set_origin(label, meta.get("notes"), meta.get("sources"))
-        self.scheduler.text(self.vehicle)
+        self.scheduler.text(self.control_notes)
         self.compare_view.choice.options = self.compare_view.options()
         return label
 
@@ -437,7 +439,7 @@ class RolloverDashboard(pn.viewable.Viewer):
         with self.batch(), param.parameterized.batch_call_watchers(self.coach):
             self.coach.param.update(**{k: getattr(new, k) for k in _PRESET_PARAMS})
         self.vehicle.set_origin(name, presets.notes(name))
-        self.scheduler.text(self.vehicle)
+        self.scheduler.text(self.control_notes)
 
     def _on_log_x(self, event):
         """Switch every curve figure's Δt axis in place (no new figure: the page keeps its models)."""

@@ -18,7 +18,6 @@ __all__ = ["placed_when_shown", "control_cards", "sidebar", "header", "first_scr
 _NOTE_OF = {"inertia_source": "inertia"}
 #: Controls of the dashboard's own (no model parameter) at the end of a card.
 _CARD_EXTRAS = {"Impact": ("log_x",)}
-_CARD = dict(sizing_mode="stretch_width", margin=(4, 4), header_background="#f3f5f8")
 
 
 def placed_when_shown(container, after, *panes):
@@ -53,12 +52,18 @@ def placed_when_shown(container, after, *panes):
             watch(pane, r)
 
 
-def control_cards(widgets):
-    """The sidebar's cards of controls, a card per group of :func:`dashboards.controls.sidebar_cards` (each
-    slider with its typed value and its note, each choice with its note), drawn from the Panel widgets
-    ``widgets[key]`` that hold the values: a list of one :class:`~dashboards.control_card.ControlCard` that
-    draws them all (one page element)."""
+def control_cards(widgets, vehicle=None):
+    """The sidebar's cards of controls drawn from the Panel widgets ``widgets[key]`` that hold the values: the
+    Vehicle card (the preset, its note, reset, the file buttons of ``vehicle``, a
+    :class:`~dashboards.vehicle_card.VehicleCard`, and its notes), then a card per group of
+    :func:`dashboards.controls.sidebar_cards` (each slider with its typed value and its note, each choice with
+    its note): a list of one :class:`~dashboards.control_card.ControlCard` that draws them all (one page element)."""
     groups = []
+    if vehicle is not None:
+        groups.append(("Vehicle", [("preset", "select", widgets["preset"], None, "preset"),
+                                   ("reset", "button", widgets["reset"], None, None),
+                                   ("vehicle_files", "extra", None, None, None),
+                                   ("vehicle_notes", "note", None, None, "vehicle_notes")]))
     for title, specs in C.sidebar_cards(PARAMETERS).items():
         controls = []
         for spec in specs:
@@ -67,16 +72,17 @@ def control_cards(widgets):
             controls.append((spec.name, spec.control, widgets[spec.name], step, note if note in CONTROL_NOTES else None))
         controls += [(key, "check", widgets[key], None, None) for key in _CARD_EXTRAS.get(title, ())]
         groups.append((title, controls))
-    return [ControlCard(groups=groups, css_classes=["rv-control-card"])]
+    extra = {}
+    if vehicle is not None:
+        files = vehicle.files_row()
+        extra["extra"] = files_box = pn.Column(files, margin=0, sizing_mode="stretch_width")
+        placed_when_shown(files_box, files, vehicle.message_slot)
+    return [ControlCard(groups=groups, css_classes=["rv-control-card"], **extra)]
 
 
-def sidebar(vehicle, preset_note, cards):
-    """The sidebar: the Vehicle card (a :class:`~dashboards.vehicle_card.VehicleCard` with the preset's note),
-    then the control ``cards`` (:func:`control_cards`)."""
-    files = vehicle.files_row()
-    card = pn.Card(vehicle.preset, preset_note, vehicle.reset, files, vehicle.notes_pane, title="Vehicle", **_CARD)
-    placed_when_shown(card, files, vehicle.message_slot)
-    return pn.Column(card, *cards, width=340, scroll=True, css_classes=["rv-sidebar"], margin=(0, 8, 0, 0))
+def sidebar(cards):
+    """The sidebar: the control ``cards`` (:func:`control_cards`, the Vehicle card first)."""
+    return pn.Column(*cards, width=340, scroll=True, css_classes=["rv-sidebar"], margin=(0, 8, 0, 0))
 
 
 def header(report_button):

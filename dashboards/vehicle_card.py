@@ -1,5 +1,6 @@
 """The sidebar's Vehicle card as a view of the scenario's coach: the preset, reset, the vehicle file
-download and upload, the file's message and the vehicle's notes (:class:`VehicleCard`).
+download and upload, the file's message and the vehicle's notes (:class:`VehicleCard`); the sidebar's
+control card draws them (:func:`dashboards.page_layout.control_cards`).
 
 It keeps where the current vehicle came from (a preset's name or an uploaded file's label) and
 that origin's notes and sources, for the vehicle file and the report. Applying a preset or a file
@@ -17,7 +18,7 @@ from rollover.notes import assumption_note
 
 from . import vehicle_io as VIO
 from .accessibility import FILE_INPUT_CSS
-from .dashboard_common import LazyMessage, _html
+from .dashboard_common import LazyMessage
 from .tables import html_text, vehicle_notes_html
 
 __all__ = ["VehicleCard"]
@@ -50,16 +51,14 @@ class VehicleCard(pn.viewable.Viewer):
         self.reset.on_click(on_reset)
         self.download = pn.widgets.FileDownload(
             callback=self.vehicle_file, filename="vehicle.json", label="Download vehicle", embed=False,
-            color="default", css_classes=["rv-w-vehicle_download"], width=150)
+            color="default", css_classes=["rv-w-vehicle_download"], width=140)
         self.upload = pn.widgets.FileInput(accept=VIO.UPLOAD_ACCEPT, multiple=False,
-                                           css_classes=["rv-w-vehicle_upload"], width=135,
+                                           css_classes=["rv-w-vehicle_upload"], width=130,
                                            stylesheets=[FILE_INPUT_CSS])
         self._on_file = on_file
         self.upload.param.watch(self._on_upload, "value")
         self.message_slot = LazyMessage(lambda: pn.pane.Alert("", alert_type="danger", visible=False,
                                                           sizing_mode="stretch_width", css_classes=["rv-vehicle-message"]))
-        self.notes_pane = _html("rv-vehicle-notes", margin=(0, 10))
-        self.notes_pane.object = self.notes_text()
 
     def set_origin(self, origin, notes, sources=None):
         """Where the current vehicle came from: a preset name or a file label, its notes and sources."""
@@ -72,14 +71,6 @@ class VehicleCard(pn.viewable.Viewer):
         assumed = {assumption_note(k, str(v)) for k, v in (self.scenario.coach.assumptions or {}).items()}
         notes = [n for n in self.notes if n not in assumed]
         return vehicle_notes_html(notes=notes) if notes else ""
-
-    def update(self):
-        """(Nothing to plot: the notes are text.)"""
-
-    def update_text(self):
-        text = self.notes_text()
-        if self.notes_pane.object != text:
-            self.notes_pane.object = text
 
     @property
     def message(self):

@@ -14,10 +14,12 @@ def test_every_control_refuses_every_bad_value_clearly():
     assert not bad, "\n".join(f"{c['outcome']}: {c['control']} ({c['widget']}.{c['property']}) = {c['value']}: "
                               f"{c['message'][:120]}" for c in bad[:25])
     kinds = {r["widget"] for r in rows if r["tried"]}
-    # the walk reached the sidebar, the tabs, Compare, Uncertainty, the motion player and the upload
-    assert {"Select", "MultiChoice", "Player", "FileInput", "TabBar", "CardControl (slider)", "CardControl (choice)",
+    # the walk reached the sidebar (the preset a drop-down list of its card), the tabs, Compare, Uncertainty,
+    # the motion player and the upload
+    assert {"MultiChoice", "Player", "FileInput", "TabBar", "CardControl (button)", "CardControl (slider)", "CardControl (choice)",
             "CardControl (number)", "CardControl (check)", "CardControl (range)", "CardControl (select)"} <= kinds, kinds
     # every control of the sidebar's cards and of the Uncertainty tab's, reached through its card's page element
     on_cards = {r["control"] for r in rows if r["widget"].startswith("CardControl") and r["tried"]}
-    assert len(on_cards) == 15 + 2 + 2 + 1 + 6 + 4, on_cards  # sidebar: sliders, choices, Δt, log axis; spreads, counts
+    # sidebar: preset, reset, sliders, choices, Δt, log axis; spreads, counts
+    assert len(on_cards) == 2 + 15 + 2 + 2 + 1 + 6 + 4, on_cards
     assert len(cases) > 350  # (a slider and its typed value, a range and its two boxes: one control of a card, one path)

@@ -237,7 +237,7 @@ def test_presets_and_reset(dash):
     dash.widgets["preset"].value = "Paper coach on a 15 cm curb"
     assert dash.coach.trip_height == 0.15
     assert dash.widgets["trip_height"].value == 0.15
-    assert "curb" in dash.control_notes.notes["preset"].object
+    assert "curb" in dash.control_notes.texts["preset"]
     dash.widgets["lateral_speed"].value = 40.0
     dash.widgets["mass"].value = 5000.0
     dash.reset()
@@ -547,10 +547,9 @@ def test_messages_and_engine_results_are_built_when_first_shown(monkeypatch):
     d.engine_view._apply(status="running", stage="starting…")
     assert {"rv-engine-stage", "rv-engine-table"} <= classes()
     d.show_vehicle_message("Cannot read this vehicle file")
-    card = d._layout.objects[1].objects[0]  # the sidebar's Vehicle card
-    files = next(i for i, o in enumerate(card.objects) if o is d.widgets["vehicle_download"] or
-                 d.widgets["vehicle_download"] in getattr(o, "objects", []))
-    assert card.objects[files + 1] is d.vehicle.message and "rv-vehicle-message" in classes()
+    files = d.control_cards["preset"].extra  # the Vehicle card's file buttons, under the preset and reset
+    assert d.widgets["vehicle_download"] in files.objects[0].objects
+    assert files.objects[1] is d.vehicle.message and "rv-vehicle-message" in classes()
 
 
 def test_served_first_document_passes_bokehs_integrity_check(monkeypatch):

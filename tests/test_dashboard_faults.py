@@ -164,16 +164,16 @@ def test_an_unknown_patch_event_kind_and_a_deeply_nested_value_are_refused_quiet
 
     A websocket message nested deeper than Python's JSON decoder takes fails in Bokeh's protocol layer,
     before the document sees it; that is Bokeh's to answer (it closes the connection)."""
-    select = model(dash.widgets["preset"])
+    _, data = group_model(dash, "preset")  # the sidebar's control card (its values on its data model)
     deep = 0.0
     for _ in range(50_000):
         deep = [deep]
-    held = select.value
+    held = dict(data.values)
     with caplog.at_level(logging.WARNING):
         dash.doc.apply_json_patch({"events": [{"kind": "Bogus"}]})
-        dash.doc.apply_json_patch({"events": [{"kind": "ModelChanged", "model": {"id": select.id}, "attr": "value",
+        dash.doc.apply_json_patch({"events": [{"kind": "ModelChanged", "model": {"id": data.id}, "attr": "values",
                                                "new": deep}]})
-    assert select.value == held
+    assert data.values == held
     assert sum("refused a client patch" in r.getMessage() for r in caplog.records) == 2
 
 

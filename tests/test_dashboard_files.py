@@ -28,11 +28,11 @@ def test_a_real_bus_preset_brings_its_source_assumptions_and_notes(dash):
     expected = presets.coach_from_preset(BUS)
     assert coach_values(dash.coach) == coach_values(expected)
     assert dash.coach.assumptions != Coach.paper().assumptions  # not the paper coach's text
-    shown = dash.vehicle.notes_pane.object
+    shown = dash.control_notes.texts["vehicle_notes"]
     first = presets.get_preset(BUS).notes[0]
     assert first[:40].replace("'", "&#x27;") in shown
     dash.scheduler.flush_text()
-    assert expected.source in dash.control_notes.notes["preset"].object
+    assert expected.source in dash.control_notes.texts["preset"]
     dash.preset = presets.PAPER_PRESET
     assert coach_values(dash.coach) == coach_values(Coach.paper())
 
@@ -59,7 +59,7 @@ def test_a_good_file_is_applied_in_one_batch_with_its_notes(dash):
     label = dash.load_vehicle_file(dump_vehicle(other, notes=["weighed 2025"]).encode(), "mybus.json")
     assert len(refreshes) == 1  # one batch, one refresh
     assert coach_values(dash.coach) == coach_values(other)
-    assert "weighed 2025" in dash.vehicle.notes_pane.object
+    assert "weighed 2025" in dash.control_notes.texts["vehicle_notes"]
     assert dash.vehicle.message.visible is False
     assert label == "File: mybus.json" and label in dash.widgets["compare"].options
     dash.widgets["compare"].value = [CV.CURRENT, label]

@@ -60,7 +60,7 @@ def test_the_dashboard_panes_show_file_names_and_url_values_as_text():
         parts = []
         labels = [dash.load_vehicle_file(dump_vehicle(_coach(s[i + 1], source=s[i]), notes=[s[i + 2]]).encode(),
                                          f"{s[i]}.json") for i in range(3)]
-        parts.append(dash.vehicle.notes_pane.object)
+        parts.append(dash.control_notes.texts["vehicle_notes"])
         dash.widgets["compare"].value = [CV.CURRENT] + labels
         dash.scheduler.update(dash.compare_view)
         parts.append(dash.compare_view.table.object)
