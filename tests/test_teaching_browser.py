@@ -108,7 +108,7 @@ def test_a_typed_value_moves_the_model_and_a_bad_one_is_refused_in_its_unit(page
 
 
 def test_the_file_input_stays_inside_its_card(page):
-    card = page.locator(".rv-sidebar .card").first.bounding_box()
+    card = page.locator(".rv-sidebar .rv-card").first.bounding_box()  # the Vehicle card (dashboards.control_card)
     field = page.locator(".rv-w-vehicle_upload input[type=file]").first.bounding_box()
     assert field["x"] >= card["x"] and field["x"] + field["width"] <= card["x"] + card["width"], (field, card)
 
