@@ -497,11 +497,12 @@ def test_served_first_document_stays_small(monkeypatch):
     one page element of native inputs (dashboards.control_card), where its sliders, boxes, rows, notes, labels,
     choices and card were about a dozen models each: 166; the cross-section an SVG drawing in one HTML pane, where
     its bare Plot, sources, glyphs and annotations were 31: 136; the four cards of controls one page element: 130; the tab bar one page element and the open tab's
-    panel, where Panel's Tabs made a panel model per tab and a placeholder per hidden tab: 111."""
+    panel, where Panel's Tabs made a panel model per tab and a placeholder per hidden tab: 111; the Vehicle card
+    a card of the same element (its Card, Select, button and note panes gone): 104."""
     from bokeh.models import CheckboxGroup, GlyphRenderer, Plot
 
     d, doc = _served_first_document(monkeypatch)
-    assert len(doc.models) <= 111
+    assert len(doc.models) <= 104
     plots = [m for m in doc.models if isinstance(m, Plot)]
     assert [p.name for p in plots] == ["obstacle_vy0"]  # no legend figure beside the plot, the coach drawn in SVG
     drawing = [m for m in doc.models if "rv-cross-section" in (getattr(m, "css_classes", None) or [])]
