@@ -101,11 +101,10 @@ def first_screen(cross_section, verdict, sweep):
 
 def page(top, tabs, below, side, messages):
     """The page: the header and the ``tabs`` (the tab bar and what it shows; the first tab opens with the
-    coach and the verdict), the audit tables below them, the sidebar beside; ``messages`` join under the
+    coach and the verdict), the audit tables ``below`` them (the critical speeds first), the sidebar beside; ``messages`` join under the
     header when first shown."""
     main = pn.Column(
-        top, AboutView(), *tabs, pn.pane.HTML("<b>Critical speeds</b> (Table 2 of the paper beside ours)", margin=(8, 10, 0, 10)),
-        *below, sizing_mode="stretch_width", css_classes=["rv-main"],
+        top, AboutView(), *tabs, *below, sizing_mode="stretch_width", css_classes=["rv-main"],
     )
     placed_when_shown(main, top, *messages)
     return pn.Row(main, side, sizing_mode="stretch_width", css_classes=["rv-dashboard"], stylesheets=[LAYOUT_CSS])

@@ -183,6 +183,10 @@ class FamilyView(FigureView):
             self.notes.object = self._notes_text
 
 
+#: The table's heading, in its pane (a pane of its own was two Panel objects more per session).
+SPEEDS_HEADING = '<div class="rv-speeds-heading"><b>Critical speeds</b> (Table 2 of the paper beside ours)</div>'
+
+
 class SpeedTableView(pn.viewable.Viewer):
     """The critical-speed table (Table 2 of the paper beside ours) and the standards context of SSF."""
 
@@ -198,8 +202,8 @@ class SpeedTableView(pn.viewable.Viewer):
 
     def update_text(self):
         d = critical_speed_data(self.scenario)
-        text = speed_table_html(d["rows"], outcome=d["outcome"], lateral_speed_kmh=d["lateral_speed_kmh"],
-                                error=d["error"])
+        text = SPEEDS_HEADING + speed_table_html(d["rows"], outcome=d["outcome"], lateral_speed_kmh=d["lateral_speed_kmh"],
+                                                 error=d["error"])
         if self.table.object != text:
             self.table.object = text
         c = self.scenario.coach
