@@ -42,6 +42,11 @@ fi
 # collection order (--no-loadscope-reorder): xdist's most-tests-first would leave the slow files with few
 # tests (the notebook, the installs) to the end and one worker idle while the other finishes them.
 # A marker expression given with -m EXPR narrows both passes; a pass that selects no test is skipped.
+# Bytecode writing on (many container images set PYTHONDONTWRITEBYTECODE): otherwise every process of the run
+# (the workers and each server, command line and notebook kernel a test starts) compiles rollover/ and
+# dashboards/ again, and pytest rewrites every test module again (half of a worker's collection time).
+# The caches go to the git-ignored __pycache__/ folders.
+unset PYTHONDONTWRITEBYTECODE
 workers=${ROLLOVER_TEST_WORKERS:-2}
 args=() marker=""
 while [ $# -gt 0 ]; do

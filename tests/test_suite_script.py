@@ -20,6 +20,7 @@ pytestmark = pytest.mark.skipif(not os.access("/usr/bin/chromium", os.X_OK),
 
 FAKE_PYTHON = """#!/usr/bin/env bash
 printf '%s\\n' "$*" >> "$FAKE_LOG"
+printf 'bytecode writing off: %s\\n' "${PYTHONDONTWRITEBYTECODE:-no}" >> "$FAKE_LOG"
 case "$*" in
   "-m pytest -m"*browser*) ;;
   *) exit 0 ;;  # pip
@@ -45,9 +46,10 @@ def checkout(tmp_path):
     return tmp_path
 
 
-def _run(checkout, *args, **status):
+def _run(checkout, *args, environ=None, **status):
     log = checkout / "calls.log"
-    env = {**os.environ, "FAKE_LOG": str(log), **{f"FAKE_{k.upper()}_STATUS": str(v) for k, v in status.items()}}
+    env = {**os.environ, **(environ or {}), "FAKE_LOG": str(log),
+           **{f"FAKE_{k.upper()}_STATUS": str(v) for k, v in status.items()}}
     env.pop("ROLLOVER_TEST_WORKERS", None)
     proc = subprocess.run(["bash", str(checkout / "scripts" / "test.sh"), *args], capture_output=True, text=True,
                           timeout=60, env=env)
@@ -89,3 +91,14 @@ def test_one_process_when_asked(checkout):
                    timeout=60)
     assert [c for c in log.read_text().splitlines() if c.startswith("-m pytest")] == \
         ["-m pytest -m not browser", "-m pytest -m browser"]
+
+
+def test_the_tests_write_bytecode_even_where_the_environment_turns_it_off(checkout):
+    """PYTHONDONTWRITEBYTECODE (set in many container images) would have every process of the run (the two
+    workers, each server, command line and kernel a test starts) compile the project's modules again and
+    pytest rewrite every test module again; the script's passes run with bytecode writing on."""
+    proc, calls = _run(checkout, environ={"PYTHONDONTWRITEBYTECODE": "1"})
+    assert proc.returncode == 0 and len(calls) == 2, proc.stderr
+    lines = (checkout / "calls.log").read_text().splitlines()
+    seen = [lines[i + 1] for i, line in enumerate(lines) if line.startswith("-m pytest")]
+    assert seen == ["bytecode writing off: no"] * 2
