@@ -128,12 +128,38 @@ def test_installed_wheel_imports_itself_and_finds_every_asset(installed):
     assert probe["presets"] == list(_checkout_presets())
 
 
+#: ``rollover table --preset NAME --json`` for each name, through the console script's entry point (what the
+#: installed ``rollover`` executable calls) in one process of the installed venv: {name: (status, stdout)}
+_TABLES_SCRIPT = """
+import contextlib, io, json, sys
+from importlib.metadata import entry_points
+
+(script,) = entry_points(group="console_scripts", name="rollover")
+main, out = script.load(), {}
+for name in sys.argv[1:]:
+    text = io.StringIO()
+    with contextlib.redirect_stdout(text):
+        status = main(["table", "--preset", name, "--json"])
+    out[name] = (status, text.getvalue())
+print(json.dumps(out))
+"""
+
+
 def test_installed_rollover_table_for_every_preset(installed):
     python, bindir, work = installed
     presets = _checkout_presets()
     assert len(presets) >= 2
+    # the installed executable itself for one preset; every preset through its entry point in one process
+    # (an interpreter start each would cost more than the tables)
+    first = next(iter(presets))
+    by_script = _run([bindir / "rollover", "table", "--preset", first, "--json"], cwd=work).stdout
+    tables = json.loads(_run([python, "-c", _TABLES_SCRIPT, *presets], cwd=work).stdout)
+    assert list(tables) == list(presets)
+    assert json.loads(by_script) == json.loads(tables[first][1])
     for name, overrides in presets.items():
-        doc = json.loads(_run([bindir / "rollover", "table", "--preset", name, "--json"], cwd=work).stdout)
+        status, text = tables[name]
+        assert status == 0, (name, text[-2000:])
+        doc = json.loads(text)
         assert doc["preset"] == name
         for key, value in overrides.items():
             assert doc["parameters"][key] == (pytest.approx(value) if isinstance(value, float) else value), (name, key)
@@ -164,7 +190,9 @@ def _pull_document_json(pull_session, url):
 
 
 def test_installed_served_dashboard_carries_its_css(installed):
-    import panel  # noqa: F401  (registers Panel's Bokeh models so the pulled document deserializes)
+    # registers Panel's Bokeh models and the dashboard's own (ControlCard), so that the pulled document
+    # deserializes also when this file runs alone
+    import dashboards.dashboard  # noqa: F401
     from bokeh.client import pull_session
 
     python, bindir, work = installed
