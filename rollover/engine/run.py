@@ -179,7 +179,8 @@ def _step_loop(mujoco, model, data, recorder, s, decide, *, I, m, g, H):
     recorder.sample(0)
     for step in range(1, n_max + 1):
         mujoco.mj_step(model, data)
-        phi, om = qpos[2], qvel[2]
+        phi = qpos.item(2)  # Python floats: the same doubles, cheaper arithmetic than NumPy scalars
+        _, vz, om = qvel.tolist()
         if phi > max_roll:
             max_roll = recorder.max_roll = phi
         if step % every == 0:
@@ -188,7 +189,7 @@ def _step_loop(mujoco, model, data, recorder, s, decide, *, I, m, g, H):
             stopped = "decided"
             break
         # rest: no roll and no heave (on the frictionless road a lateral drift never stops)
-        ke = 0.5 * I * om * om + 0.5 * m * qvel[1] * qvel[1]
+        ke = 0.5 * I * om * om + 0.5 * m * vz * vz
         still = still + 1 if ke < ke_rest else 0
         if still >= settle_steps and data.time > 0.05:
             stopped = "at rest"
@@ -225,16 +226,21 @@ class _Recorder:
 
     def point_velocity(self, p):
         """Velocity (y, z) [m/s] of the body point at world (y, z) ``p``."""
+        return np.array(self._point_velocity(p))
+
+    def _point_velocity(self, p):
+        """:meth:`point_velocity` as two floats (called at every sample: no array)."""
         # v = v_G + ω (r_z, −r_y) for a roll rate ω about −x, r = p − G (world y, z)
-        qpos, qvel = self.data.qpos, self.data.qvel
-        ry, rz = p[0] - qpos[0], p[1] - qpos[1]
-        return np.array((qvel[0] + qvel[2] * rz, qvel[1] - qvel[2] * ry))
+        y, z, _ = self.data.qpos.tolist()
+        vy, vz, om = self.data.qvel.tolist()
+        ry, rz = p[0] - y, p[1] - z
+        return vy + om * rz, vz - om * ry
 
     def sample(self, step):
         """Record the state after ``step`` and update the diagnostics."""
         data, y_a, h = self.data, self.y_a, self.h
-        y, z, phi = data.qpos
-        vy, vz, om = data.qvel
+        y, z, phi = data.qpos.tolist()  # Python floats: the same doubles, cheaper arithmetic
+        vy, vz, om = data.qvel.tolist()
         ry, rz = y - y_a, z - h  # CG relative to the trip point A
         L = self.I * om + self.m * (rz * vy - ry * vz)
         # torque about the edge (roll positive) of gravity and of the non-edge contacts
@@ -253,19 +259,25 @@ class _Recorder:
         mujoco, model, data, force6 = self.mujoco, self.model, self.data, self.force6
         geom_name, body_geoms, edge_id, in_contact = self.geom_name, self.body_geoms, self.edge_id, self.in_contact
         Fe, now = 0.0, {}
-        for i in range(data.ncon):
-            c = data.contact[i]
-            g1, g2 = int(c.geom1), int(c.geom2)
+        ncon = data.ncon
+        if ncon == 0:
+            return tau, Fe, now
+        # the contacts' fields as arrays, read once (a per-contact struct costs more than its few numbers)
+        contacts = data.contact
+        geom1, geom2, dist = contacts.geom1.tolist(), contacts.geom2.tolist(), contacts.dist.tolist()
+        frames, positions = contacts.frame, contacts.pos
+        for i in range(ncon):
+            g1, g2 = geom1[i], geom2[i]
             body_g = g2 if g2 in body_geoms else g1
             surf = g1 if body_g == g2 else g2
             name = geom_name[body_g]
-            self.penetration[name] = max(self.penetration[name], -float(c.dist))
+            self.penetration[name] = max(self.penetration[name], -dist[i])
             mujoco.mj_contactForce(model, data, i, force6)
-            frame = c.frame.reshape(3, 3)
+            frame = frames[i].reshape(3, 3)
             f_world = frame.T @ force6[:3]
             if body_g == g1:  # the force is on geom2; the body is geom1
                 f_world = -f_world
-            p = c.pos
+            p = positions[i]
             if surf == edge_id:
                 Fe += force6[0]
             else:
@@ -304,7 +316,7 @@ class _Recorder:
         cph, sph = math.cos(phi), math.sin(phi)
         body_xy = (cph * (y_a - y) - sph * (h - z), sph * (y_a - y) + cph * (h - z))
         if (self.trip_end is None and edge_touching
-                and abs(self.point_velocity((y_a, h))[0]) < 0.01 * max(self.V, 1e-9)):
+                and abs(self._point_velocity((y_a, h))[0]) < 0.01 * max(self.V, 1e-9)):
             self.trip_end, self.edge_point_body = float(data.time), body_xy
         elif self.edge_point_body is not None and edge_touching and self.lift_off is None:
             self.edge_drift = max(self.edge_drift, math.hypot(body_xy[0] - self.edge_point_body[0],

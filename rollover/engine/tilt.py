@@ -167,9 +167,11 @@ def engine_tilt_angle(*, track, cg_height, mass, roll_stiffness, roll_centre_hei
     every = max(1, int(0.01 / dt))
     rows = []
     beta, step = 0.0, 0
+    gravity = model.opt.gravity  # a view of the model's gravity, looked up once: a lookup costs more than the math
+    gravity[0] = 0.0
     while beta < beta_end:
         beta += rate * dt
-        model.opt.gravity[:] = (0.0, g * math.sin(beta), -g * math.cos(beta))
+        gravity[1], gravity[2] = g * math.sin(beta), -g * math.cos(beta)
         mujoco.mj_step(model, data)
         step += 1
         if step % every == 0:
