@@ -174,32 +174,66 @@ def dash(request):
 
 
 # ---- reports built once for the tests that only read them (each build takes seconds) ---------------
+@contextmanager
+def _once_per_run(tmp_path_factory, name):
+    """``with _once_per_run(tmp_path_factory, name) as folder:`` a folder of this test run for ``name``, entered
+    by one process at a time: a session fixture builds its result there unless an earlier process of the run
+    (another pytest-xdist worker) already did, and reads it back.
+
+    Without xdist, or where POSIX file locks are missing, each process gets a folder of its own (and builds).
+    """
+    try:
+        import fcntl
+    except ImportError:  # not POSIX: every process builds its own
+        fcntl = None
+    if fcntl is None or "PYTEST_XDIST_WORKER" not in os.environ:
+        yield tmp_path_factory.mktemp(name)
+        return
+    shared = tmp_path_factory.getbasetemp().parent  # the run's folder, above every worker's own
+    folder = shared / name
+    with open(shared / f"{name}.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)  # released when the file closes
+        folder.mkdir(exist_ok=True)
+        yield folder
+
+
+def _text_once_per_run(tmp_path_factory, name, build):
+    """The str ``build()`` returns, built by one process of the run and read by the others."""
+    with _once_per_run(tmp_path_factory, name) as folder:
+        path = folder / "text.html"
+        if not path.is_file():
+            path.write_bytes(build().encode("utf-8"))  # bytes: no newline translation either way
+        return path.read_bytes().decode("utf-8")
+
+
 @pytest.fixture(scope="session")
 def report_file(tmp_path_factory):
-    """The default report, written by the command line (``rollover report -o PATH``)."""
-    from dashboards.cli import main
+    """The default report, written by the command line (``rollover report -o PATH``); alone in its folder."""
+    with _once_per_run(tmp_path_factory, "report") as folder:
+        path = folder / "report.html"
+        if not path.is_file():
+            from dashboards.cli import main
 
-    path = tmp_path_factory.mktemp("report") / "report.html"
-    assert main(["report", "-o", str(path)]) == 0
+            assert main(["report", "-o", str(path)]) == 0
     return path
 
 
 @pytest.fixture(scope="session")
-def default_report():
+def default_report(tmp_path_factory):
     """``report_html(Scenario())``: the default report's HTML (str)."""
     from dashboards.report import report_html
     from rollover import Scenario
 
-    return report_html(Scenario())
+    return _text_once_per_run(tmp_path_factory, "default_report", lambda: report_html(Scenario()))
 
 
 @pytest.fixture(scope="session")
-def small_report():
+def small_report(tmp_path_factory):
     """``report_html(Scenario(n_durations=20))``: a report with short curves (str)."""
     from dashboards.report import report_html
     from rollover import Scenario
 
-    return report_html(Scenario(n_durations=20))
+    return _text_once_per_run(tmp_path_factory, "small_report", lambda: report_html(Scenario(n_durations=20)))
 
 
 @pytest.fixture(scope="session")
