@@ -2,7 +2,8 @@
 
 - :data:`A11Y_JS` (``assets/a11y.js``), run by a Bokeh ``CustomJS`` when the document is ready:
   accessible names on slider handles, icon-only buttons and file inputs, which BokehJS and Panel do
-  not set (the tab bar, :mod:`dashboards.tab_bar`, has the WAI-ARIA Tabs pattern of its own). No network: the script is in the page.
+  not set (the tab bar, :mod:`dashboards.tab_bar`, has the WAI-ARIA Tabs pattern of its own).
+  No network: the script is in the page.
   In a notebook cell, where no ``document_ready`` callback runs, :func:`notebook_script` runs it.
 - :data:`PAGE_TEMPLATE`: Panel's page with a ``<meta name="viewport">`` tag and the app inside a
   ``<main>`` landmark.

@@ -64,8 +64,8 @@ CONTROL_CARD_CSS = """
 .rv-checkbox { display: flex; align-items: center; gap: 6px; font-size: 13px; color: #1a1a1a; }
 .rv-button, .rv-note-only { margin: 2px 10px 8px 10px; }
 .rv-extra { margin: 0 5px 4px 5px; }
-.rv-button button { width: 100%; box-sizing: border-box; font: inherit; font-size: 13px; padding: 5px 8px; border: 1px solid #767676;
-                    border-radius: 4px; background: #fff; color: #1a1a1a; cursor: pointer; }
+.rv-button button { width: 100%; box-sizing: border-box; font: inherit; font-size: 13px; padding: 5px 8px;
+                    border: 1px solid #767676; border-radius: 4px; background: #fff; color: #1a1a1a; cursor: pointer; }
 .rv-button button:hover { background: #f3f5f8; }
 .rv-card :focus-visible { outline: 2px solid #0b5cad; outline-offset: 2px; }
 .rv-ctl-note { color: #595959; font-size: 11px; margin: 2px 0 0 0; line-height: 1.25; }

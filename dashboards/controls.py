@@ -36,7 +36,8 @@ from . import panel_compat as compat
 __all__ = ["SLIDERS", "KmhSlider", "slider", "choice", "duration_input", "INERTIA_OPTIONS", "InputGuard",
            "number_check", "index_check", "option_check", "slider_checks", "label_name_unit", "sliders_of",
            "declaration", "sidebar_cards", "duration_check", "DURATION_ORDER",
-           "bounded_number_check", "range_check", "upload_check", "press_check", "widget_checks", "UNCHECKED_WIDGETS", "control_name"]
+           "bounded_number_check", "range_check", "upload_check", "press_check", "widget_checks", "UNCHECKED_WIDGETS",
+           "control_name"]
 
 log = logging.getLogger(__name__)
 

@@ -126,8 +126,8 @@ class RolloverDashboard(pn.viewable.Viewer):
         self.param.watch(self._on_preset, "preset")
         self.refresh(all_tabs=not sch.lazy)
         sch.initial = False
-        for part in [self._layout, *self.tab_panels.values()]:  # every control without its checks (lazy tabs: on opening)
-            self.input_guard.cover(part)
+        for part in [self._layout, *self.tab_panels.values()]:  # every control without its own checks
+            self.input_guard.cover(part)  # (a tab built later: on its first view)
 
     # ---- construction ---------------------------------------------------------------------------
     def _build_views(self):
@@ -164,6 +164,7 @@ class RolloverDashboard(pn.viewable.Viewer):
     def _build_controls(self):
         """The controls from the parameter declarations, each guarded (:class:`dashboards.controls.InputGuard`)."""
         s, c, v = self.scenario, self.coach, self.vehicle
+
         def warning(css_class):
             return LazyMessage(lambda: pn.pane.Alert("", alert_type="warning", stylesheets=[ALERT_CSS], visible=False,
                                                      sizing_mode="stretch_width", css_classes=[css_class]))

@@ -69,7 +69,8 @@ def control_cards(widgets, vehicle=None):
         for spec in specs:
             note = _NOTE_OF.get(spec.name, spec.name)
             step = spec.keyboard_step if spec.control == "slider" else None
-            controls.append((spec.name, spec.control, widgets[spec.name], step, note if note in CONTROL_NOTES else None))
+            controls.append((spec.name, spec.control, widgets[spec.name], step,
+                             note if note in CONTROL_NOTES else None))
         controls += [(key, "check", widgets[key], None, None) for key in _CARD_EXTRAS.get(title, ())]
         groups.append((title, controls))
     extra = {}
@@ -101,8 +102,8 @@ def first_screen(cross_section, verdict, sweep):
 
 def page(top, tabs, below, side, messages):
     """The page: the header and the ``tabs`` (the tab bar and what it shows; the first tab opens with the
-    coach and the verdict), the audit tables ``below`` them (the critical speeds first), the sidebar beside; ``messages`` join under the
-    header when first shown."""
+    coach and the verdict), the audit tables ``below`` them (the critical speeds first), the sidebar beside;
+    ``messages`` join under the header when first shown."""
     main = pn.Column(
         top, AboutView(), *tabs, *below, sizing_mode="stretch_width", css_classes=["rv-main"],
     )
