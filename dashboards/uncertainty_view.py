@@ -184,12 +184,14 @@ class UncertaintyView(pn.viewable.Viewer):
         self.n_updates = 0
         self.n_partial_updates = 0  # updates that recomputed only the k_G bands and the probabilities
         self._result_key = None
+        self._requested = None  # (speeds key, impact key) of the analysis shown or being computed
         self.last_seconds = math.nan
         self.stale = True
         self._following = False
         self._figures = None  # {key: TabFigure}, made when first shown
         self._slots = {}  # {key: (row, index)}: where each figure goes in the layout
         self._turns = []  # the parts of the first view still to build, one per event-loop turn
+        self._attach = []  # what puts the parts built in those turns into the page, all in one turn
         self._turning = False
         self._rest_generation = 0  # the deferred rest of a whole update (see _push)
         self._layout = None
@@ -254,6 +256,10 @@ class UncertaintyView(pn.viewable.Viewer):
         t0 = time.perf_counter()
         self._follow_body_height()
         request = self._analysis_request()
+        keys = (request["key"], request["impact_key"])
+        if keys == self._requested and not self.error:
+            return self.data  # shown or in the worker already (a served tab computes when first shown)
+        self._requested = keys
         if self.result is not None and request["key"] == self._result_key:
             self._show(request, *self._compute(request, partial=True), t0, partial=True)
             return self.data
@@ -475,7 +481,11 @@ class UncertaintyView(pn.viewable.Viewer):
     def __panel__(self):
         if self._layout is None:
             self._layout = self._build()
-            if self.active:  # standalone (a notebook): shown now; in the dashboard, when its tab opens
+            if self.active and _session_document() is not None and self.result is None:
+                # a served tab opened: computed now, so that the tab's first message to the page carries
+                # the CVS histogram with its data (one layout of the tab in the browser, not two)
+                self.update()
+            elif self.active:  # standalone (a notebook): shown now; in the dashboard, when its tab opens
                 self._push()
         return self._layout
 
@@ -495,13 +505,19 @@ class UncertaintyView(pn.viewable.Viewer):
         # the card keeps about its final height until its controls arrive (the figures below do not jump)
         holder = pn.Column(sizing_mode="stretch_width", min_height=CONTROLS_HEIGHT, margin=0)
 
-        def build_controls():  # the spreads and counts as one card of native inputs, each spread with its basis
+        def make_controls():  # the spreads and counts as one card of native inputs, each spread with its basis
             card = self._controls = ControlCard("Spreads and samples", self._control_widgets(),
                                                 css_classes=["rv-u-controls"])
             card.notes = self._basis_notes()
-            holder.objects, holder.min_height = [card], None
 
-        self._in_turns([build_controls])
+        def show_controls():
+            holder.objects, holder.min_height = [self._controls], None
+
+        self._in_turns([make_controls])
+        if self._controls is not None:  # made now (outside a server): shown now
+            show_controls()
+        else:
+            self._attach.append(show_controls)
         return pn.Column(
             intro, holder, p["error"], p["status"], p["summary"], self._figure_area,
             pn.Card(p["spreads"], title="Spreads with their basis", sizing_mode="stretch_width", collapsed=True),
@@ -540,29 +556,40 @@ class UncertaintyView(pn.viewable.Viewer):
                 pn.Row(slots["obstacle_band"], slots["two_vehicle_band"], sizing_mode="stretch_width")]
         self._slots = {key: (row, list(row).index(slot)) for row in rows for key, slot in slots.items() if slot in row}
         self._figure_area[:] = rows
-        steps = [lambda key=key: self._build_figure(key) for key in BUILD_ORDER]
-        self._in_turns(steps[:1], first=True)  # the CVS histogram before the controls still to come
-        self._in_turns(steps[1:])
+        first, rest = BUILD_ORDER[0], BUILD_ORDER[1:]
+        self._make_figure(first)  # in the tab's own turn: its first message to the page shows the histogram
+        self._show_figure(first)
+        self._in_turns([lambda key=key: self._make_figure(key) for key in rest] + [self._attach_rest])
+        self._attach.extend(lambda key=key: self._show_figure(key) for key in rest)
 
-    def _build_figure(self, key):
+    def _make_figure(self, key):
+        """Figure ``key`` and its pane, not yet in the page (updated in place like the shown ones)."""
         fig = self._figures[key] = build_figure(key, self._figure_data(key))
-        pane = self._panes[key] = pn.pane.Bokeh(fig.figure, sizing_mode="stretch_width", css_classes=[f"rv-u-{key}"])
-        row, index = self._slots[key]
-        row[index] = pane
+        self._panes[key] = pn.pane.Bokeh(fig.figure, sizing_mode="stretch_width", css_classes=[f"rv-u-{key}"])
 
-    def _in_turns(self, steps, first=False):
-        """Run ``steps`` (callables) after the ones queued before (``first``: before them): in a served
-        session one per turn of the event loop, :data:`BUILD_GAP_MS` apart; elsewhere now. The loop is shared by every session, and the
+    def _show_figure(self, key):
+        row, index = self._slots[key]
+        row[index] = self._panes[key]
+
+    def _attach_rest(self):
+        """The controls and the figures made in the turns before, put into the page at once: one message,
+        so the browser lays the tab out once more, not once per part (each layout of the tab costs the
+        page a quarter of a second or more, and its figures are painted again each time)."""
+        steps, self._attach = self._attach, []
+        with pn.io.hold():
+            for step in steps:
+                step()
+
+    def _in_turns(self, steps):
+        """Run ``steps`` (callables) after the ones queued before: in a served session one per turn of the
+        event loop, :data:`BUILD_GAP_MS` apart; elsewhere now. The loop is shared by every session, and the
         whole tab built in one turn held it for a second or more (another session's slider waited)."""
         doc = _session_document()
         if doc is None:
             for step in steps:
                 step()
             return
-        if first:
-            self._turns[:0] = steps
-        else:
-            self._turns.extend(steps)
+        self._turns.extend(steps)
         if not self._turning:
             self._turning = True
             _on_session(doc, self._next_turn, doc)

@@ -1,7 +1,8 @@
 """The Uncertainty tab as in a served session, without a browser: a session document whose event loop
 is a list the test runs turn by turn, and a worker pool whose analyses finish when the test says so.
 The CVS part is painted before the V2 part, a superseded V2 result is never painted, the tab says in
-words that V2 is still being computed, and the first view builds one figure per turn."""
+words that V2 is still being computed, and the first view shows the CVS histogram in its first turn
+and the rest together in a later one."""
 from __future__ import annotations
 
 from concurrent.futures import Future
@@ -58,14 +59,25 @@ class Pool:
 
 
 @pytest.fixture
-def served(monkeypatch):
+def open_tab(monkeypatch):
+    """``open_tab(**counts) -> (view, doc, pool)``: a view shown as the dashboard shows it when its tab is
+    first opened (made active, then laid out)."""
     doc, pool = SessionDocument(), Pool()
     monkeypatch.setattr(uv, "_session_document", lambda: doc)
     monkeypatch.setattr(uv, "_worker", lambda: pool)
     monkeypatch.setattr(uv, "_warm_later", lambda: None)
-    view = UncertaintyView(scenario=Scenario(), **COUNTS)
-    view.__panel__()
-    return view, doc, pool
+
+    def opened(**counts):
+        view = UncertaintyView(scenario=Scenario(), **{**COUNTS, **counts})
+        view.__panel__()
+        return view, doc, pool
+
+    return opened
+
+
+@pytest.fixture
+def served(open_tab):
+    return open_tab()
 
 
 def _hist(view, key):
@@ -85,26 +97,32 @@ def _status(view):
 
 
 def _parts(view):
-    """What the first view has built so far: its controls (one card of all of them) and figures."""
+    """What the first view shows so far: its controls (one card of all of them) and the figures in the page."""
     layout = view._layout
-    return len(layout[1].objects), list(view._figures or {})
+    shown = [key for key in BUILD_ORDER
+             if key in view._slots and view._panes.get(key) is not None
+             and view._slots[key][0][view._slots[key][1]] is view._panes[key]]
+    return len(layout[1].objects), shown
 
 
-def test_first_view_builds_one_part_per_turn_the_cvs_histogram_first(served):
-    view, doc, pool = served
-    view.update()
-    seen = [_parts(view)]
+def test_first_view_shows_the_cvs_histogram_in_its_own_turn_and_the_rest_in_one_later_turn(served):
+    """The tab's first message to the page carries the CVS histogram with its data; the controls and the
+    other figures are made one per later turn, off the page, and put into it together (the browser lays
+    the tab out twice, not once per part)."""
+    view, doc, pool = served  # the tab opened: no turn has run yet
+    assert _parts(view) == (0, ["cvs_hist"])
+    assert _hist(view, "cvs_hist")[1].sum() == COUNTS["n_samples"]
+    view.update()  # the dashboard's update of the opened tab: nothing new, nothing computed again
+    assert view.n_updates == 1 and len(pool.jobs) == 1
+    seen, made = [_parts(view)], [len(view._figures)]
     while doc.turns:
         doc.run(1)
         seen.append(_parts(view))
-    controls = [c for c, _ in seen]
-    figures = [f for _, f in seen]
-    assert seen[:2] == [(0, []), (0, ["cvs_hist"])]  # the CVS histogram at the first turn, with its data
-    assert _hist(view, "cvs_hist")[1].sum() == COUNTS["n_samples"]
-    assert all(0 <= b - a <= 1 for a, b in zip(controls, controls[1:]))  # at most one part per turn
-    assert all(0 <= len(b) - len(a) <= 1 for a, b in zip(figures, figures[1:]))
-    assert all(c == 1 or len(f) <= 1 for c, f in seen)  # then the card of spreads and counts, then the rest
-    assert controls[-1] == 1 and figures[-1] == list(BUILD_ORDER) and sorted(BUILD_ORDER) == sorted(FIGURES)
+        made.append(len(view._figures))
+    changes = [b for a, b in zip(seen, seen[1:]) if a != b]
+    assert changes == [(1, list(BUILD_ORDER))]  # everything else at once
+    assert all(0 <= b - a <= 1 for a, b in zip(made, made[1:]))  # made at most one figure per turn
+    assert sorted(BUILD_ORDER) == sorted(FIGURES)
     assert view._layout[1].min_height is None  # the card's reserved height released
     assert len(view._controls.keys) == 6 + 4  # the six spreads, the three counts and the band's component
 
@@ -184,10 +202,10 @@ def test_a_vy0_move_while_v2_is_computed_is_shown_at_once_and_v2_arrives_at_the_
     np.testing.assert_array_equal(view.data["obstacle_band"]["median"], ref["obstacle_band"]["median"])
 
 
-def test_a_large_cvs_part_is_computed_in_the_worker_too(served):
+def test_a_large_cvs_part_is_computed_in_the_worker_too(open_tab):
     """Beyond CVS_IN_SESSION_MAX_SAMPLES the CVS part would hold the event loop: it goes to the worker first."""
-    view, doc, pool = served
-    view.n_samples = 2 * uv.CVS_IN_SESSION_MAX_SAMPLES
+    view, doc, pool = open_tab(n_samples=2 * uv.CVS_IN_SESSION_MAX_SAMPLES)
+    view.update()  # the dashboard's update of the opened tab: the same analysis, not submitted again
     assert len(pool.jobs) == 1 and pool.jobs[0][3]["n_v2"] == 0  # the CVS part, not computed here
     assert view.n_updates == 0 and "Computing the analysis" in _status(view)
     pool.finish(0)
