@@ -31,6 +31,7 @@ from __future__ import annotations
 import math
 import threading
 import time
+from contextlib import nullcontext
 from types import SimpleNamespace
 
 import numpy as np
@@ -576,7 +577,9 @@ class UncertaintyView(pn.viewable.Viewer):
         so the browser lays the tab out once more, not once per part (each layout of the tab costs the
         page a quarter of a second or more, and its figures are painted again each time)."""
         steps, self._attach = self._attach, []
-        with pn.io.hold():
+        doc = _session_document()
+        # one recomputation of the document's models at the end, not one per part (each walks them all)
+        with pn.io.hold(), (doc.models.freeze() if doc is not None else nullcontext()):
             for step in steps:
                 step()
 
