@@ -83,8 +83,13 @@ FIGURES = tuple(FIGURE_PARTS)
 BAND_FIGURES = ("obstacle_band", "two_vehicle_band")
 #: The figures that need the §3.2 V2 samples (computed after the CVS ones; until then they show the last V2).
 V2_FIGURES = ("v2_hist", "v2_sens")
-#: The order in which a served session's first view builds the figures, one per event-loop turn.
-BUILD_ORDER = ("cvs_hist", "obstacle_band", "cvs_sens", "two_vehicle_band", "elasticities", "v2_hist", "v2_sens")
+#: A served session's first view: the CVS histogram in the tab's own turn, then each of these groups in
+#: reading order, its figures made one per event-loop turn off the page and put into the page together in
+#: one more turn (the card of controls with the first group). Each group costs the browser one layout of
+#: the tab; one group for all held the server's loop for ~0.4 s, and the page for over a second.
+LATER_GROUPS = (("v2_hist", "cvs_sens", "v2_sens"), ("elasticities", "obstacle_band", "two_vehicle_band"))
+#: The order in which the first view builds the figures.
+BUILD_ORDER = ("cvs_hist",) + sum(LATER_GROUPS, ())
 #: Said on the tab while the V2 part is computed.
 V2_PENDING_TEXT = ("V2 (§3.2, 180° roll) is still being computed: its histogram, its indices and P(180° roll) "
                    "follow in a moment; the CVS figures, the k_G bands and P(90° roll) are up to date.")
@@ -192,7 +197,7 @@ class UncertaintyView(pn.viewable.Viewer):
         self._figures = None  # {key: TabFigure}, made when first shown
         self._slots = {}  # {key: (row, index)}: where each figure goes in the layout
         self._turns = []  # the parts of the first view still to build, one per event-loop turn
-        self._attach = []  # what puts the parts built in those turns into the page, all in one turn
+        self._attach = []  # what puts the parts built in those turns into the page (with the next group)
         self._turning = False
         self._rest_generation = 0  # the deferred rest of a whole update (see _push)
         self._layout = None
@@ -557,11 +562,12 @@ class UncertaintyView(pn.viewable.Viewer):
                 pn.Row(slots["obstacle_band"], slots["two_vehicle_band"], sizing_mode="stretch_width")]
         self._slots = {key: (row, list(row).index(slot)) for row in rows for key, slot in slots.items() if slot in row}
         self._figure_area[:] = rows
-        first, rest = BUILD_ORDER[0], BUILD_ORDER[1:]
+        first = BUILD_ORDER[0]
         self._make_figure(first)  # in the tab's own turn: its first message to the page shows the histogram
         self._show_figure(first)
-        self._in_turns([lambda key=key: self._make_figure(key) for key in rest] + [self._attach_rest])
-        self._attach.extend(lambda key=key: self._show_figure(key) for key in rest)
+        for group in LATER_GROUPS:
+            self._in_turns([lambda key=key: self._make_figure(key) for key in group]
+                           + [lambda group=group: self._attach_group(group)])
 
     def _make_figure(self, key):
         """Figure ``key`` and its pane, not yet in the page (updated in place like the shown ones)."""
@@ -572,11 +578,11 @@ class UncertaintyView(pn.viewable.Viewer):
         row, index = self._slots[key]
         row[index] = self._panes[key]
 
-    def _attach_rest(self):
-        """The controls and the figures made in the turns before, put into the page at once: one message,
-        so the browser lays the tab out once more, not once per part (each layout of the tab costs the
-        page a quarter of a second or more, and its figures are painted again each time)."""
-        steps, self._attach = self._attach, []
+    def _attach_group(self, keys):
+        """Figures ``keys`` (made in the turns before) and the parts waiting in :attr:`_attach` put into
+        the page at once: one message, so the browser lays the tab out once for them, not once per part
+        (each layout of the tab costs the page a few hundred ms, and it paints its figures again)."""
+        steps, self._attach = self._attach + [lambda key=key: self._show_figure(key) for key in keys], []
         doc = _session_document()
         # one recomputation of the document's models at the end, not one per part (each walks them all)
         with pn.io.hold(), (doc.models.freeze() if doc is not None else nullcontext()):
@@ -595,7 +601,7 @@ class UncertaintyView(pn.viewable.Viewer):
         self._turns.extend(steps)
         if not self._turning:
             self._turning = True
-            _on_session(doc, self._next_turn, doc)
+            _on_session(doc, self._next_turn, doc, delay_ms=FIRST_TURN_DELAY_MS)
 
     def _next_turn(self, doc):
         if self._turns:
@@ -612,6 +618,9 @@ CVS_IN_SESSION_MAX_SAMPLES = 4096
 CONTROLS_HEIGHT = 620
 #: Milliseconds between the turns of a first view (other sessions' events are served in between) [ms].
 BUILD_GAP_MS = 30
+#: The turns after the tab's own start this much later: the browser lays out the tab and paints the CVS
+#: histogram first (~0.25–0.5 s here), and a message arriving meanwhile would hold that paint back [ms].
+FIRST_TURN_DELAY_MS = 300
 
 
 def _session_document():

@@ -2,7 +2,7 @@
 is a list the test runs turn by turn, and a worker pool whose analyses finish when the test says so.
 The CVS part is painted before the V2 part, a superseded V2 result is never painted, the tab says in
 words that V2 is still being computed, and the first view shows the CVS histogram in its first turn
-and the rest together in a later one."""
+and the rest in two groups."""
 from __future__ import annotations
 
 from concurrent.futures import Future
@@ -105,10 +105,10 @@ def _parts(view):
     return len(layout[1].objects), shown
 
 
-def test_first_view_shows_the_cvs_histogram_in_its_own_turn_and_the_rest_in_one_later_turn(served):
+def test_first_view_shows_the_cvs_histogram_in_its_own_turn_and_the_rest_in_two_groups(served):
     """The tab's first message to the page carries the CVS histogram with its data; the controls and the
-    other figures are made one per later turn, off the page, and put into it together (the browser lays
-    the tab out twice, not once per part)."""
+    other figures are made one per later turn, off the page, and put into it in two groups (the browser
+    lays the tab out three times, not once per part)."""
     view, doc, pool = served  # the tab opened: no turn has run yet
     assert _parts(view) == (0, ["cvs_hist"])
     assert _hist(view, "cvs_hist")[1].sum() == COUNTS["n_samples"]
@@ -120,7 +120,11 @@ def test_first_view_shows_the_cvs_histogram_in_its_own_turn_and_the_rest_in_one_
         seen.append(_parts(view))
         made.append(len(view._figures))
     changes = [b for a, b in zip(seen, seen[1:]) if a != b]
-    assert changes == [(1, list(BUILD_ORDER))]  # everything else at once
+    first = ["cvs_hist", *uv.LATER_GROUPS[0]]
+    assert changes == [(1, first), (1, list(BUILD_ORDER))]  # the controls with the first group, then the rest
+    rows = list(view._figure_area)
+    places = [(rows.index(view._slots[k][0]), view._slots[k][1]) for k in BUILD_ORDER]
+    assert places == sorted(places)  # built in reading order: row by row, left to right
     assert all(0 <= b - a <= 1 for a, b in zip(made, made[1:]))  # made at most one figure per turn
     assert sorted(BUILD_ORDER) == sorted(FIGURES)
     assert view._layout[1].min_height is None  # the card's reserved height released
