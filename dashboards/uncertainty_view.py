@@ -15,8 +15,11 @@ would hold the GIL that the server's one event loop, shared by every session, ne
 comes back with ``Document.add_next_tick_callback`` (Bokeh's thread-safe entry; Panel, "Set Up Manual
 Threading"). Until then the tab says in words that V2 is still being computed and the V2 figures show
 the last V2. Every analysis has a generation number: a V2 result of a superseded one is dropped, never
-painted (and cancelled if the worker has not started it). The first view builds the CVS histogram,
-then the controls, then the other figures, one per turn of the event loop, so that no turn holds it long.
+painted (and cancelled if the worker has not started it). A served tab's first view computes the CVS
+part when the tab is laid out, so the tab's first message to the page carries the CVS histogram with its
+data; the controls and the other figures are then made one per turn of the event loop (no turn holds it
+long) and put into the page in two groups (:data:`LATER_GROUPS`), one message each: every message that
+adds figures makes the browser lay out the whole tab again.
 Outside a server (a notebook, the tests) everything is computed and built in the caller's thread. The
 dashboard calls :meth:`update` only while the tab is shown (its stale/deferred mechanism); hidden,
 nothing is computed. The worker process and the CVS part's imports (SciPy, SALib, ~1.3 s) are warmed
@@ -253,7 +256,8 @@ class UncertaintyView(pn.viewable.Viewer):
     def update(self):
         """Bring the analysis up to date with the scenario and the controls, and show it (when shown).
 
-        Only the impact changed: the bands and probabilities, here and now. Otherwise, in a served session,
+        Nothing changed since the analysis shown or being computed: nothing is done. Only the impact
+        changed: the bands and probabilities, here and now. Otherwise, in a served session,
         the CVS part (CVS, its indices, the k_G bands, P(90°)) here and now if it is small (up to
         :data:`CVS_IN_SESSION_MAX_SAMPLES` samples: a few tens of ms), else in the worker process first;
         then the whole analysis with the §3.2 V2 in the worker, shown when it arrives unless a newer
