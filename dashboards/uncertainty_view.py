@@ -623,8 +623,9 @@ CONTROLS_HEIGHT = 620
 #: Milliseconds between the turns of a first view (other sessions' events are served in between) [ms].
 BUILD_GAP_MS = 30
 #: The turns after the tab's own start this much later: the browser lays out the tab and paints the CVS
-#: histogram first (~0.25–0.5 s here), and a message arriving meanwhile would hold that paint back [ms].
-FIRST_TURN_DELAY_MS = 300
+#: histogram first (0.25–0.5 s here, more under load), and a message of figures arriving meanwhile holds
+#: that paint back; the first group then follows ~0.25 s of turns later still [ms].
+FIRST_TURN_DELAY_MS = 500
 
 
 def _session_document():
