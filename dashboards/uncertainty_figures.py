@@ -9,7 +9,8 @@ the HoloViews charts of the teaching notes (:mod:`dashboards.uncertainty_charts`
 
 What each mark means is said in the legend below the plot, not in text drawn over the bars (labels
 at the same height overprinted each other), and the numbers go in a subtitle line, so the title of
-a half-width figure is not cut off. No physics here; speeds are in km/h already.
+a half-width figure is not cut off. :data:`FIGURE_PARTS` names each figure of the tab and the report
+by key (:func:`build_figure`, :func:`static_models`). No physics here; speeds are in km/h already.
 """
 from __future__ import annotations
 
@@ -19,7 +20,8 @@ import numpy as np
 
 __all__ = ["SpeedHistogram", "SensitivityChart", "ElasticityChart", "BandPlot", "histogram_columns",
            "sensitivity_columns", "elasticity_columns", "speed_title", "sensitivity_title", "band_title",
-           "COLORS", "SYMBOLS", "TITLES"]
+           "COLORS", "SYMBOLS", "TITLES", "FIGURE_PARTS", "FIGURES", "BAND_FIGURES", "V2_FIGURES", "TabFigure",
+           "build_figure", "static_models"]
 
 #: Colours: samples, our point value, the paper's printed value, S1, ST, the k_G band.
 COLORS = dict(hist="#7aa6d6", ours="#1f5fa8", paper="#c0392b", S1="#1f77b4", ST="#ff7f0e", band="#9ecae1")
@@ -372,3 +374,52 @@ class BandPlot:
         t, s = _titles(self.fig)
         _set_text(t, title)
         _set_text(s, sub)
+
+
+# ---- the tab's and the report's figures, by key ------------------------------------------------
+#: Each figure of the tab and the report: its class and the parts of
+#: :func:`~dashboards.uncertainty_data.plot_data` it shows, in order.
+FIGURE_PARTS = {
+    "cvs_hist": (SpeedHistogram, lambda d: (d["cvs"],)),
+    "v2_hist": (SpeedHistogram, lambda d: (d["v2"],)),
+    "cvs_sens": (SensitivityChart, lambda d: (d["cvs_sens"], "CVS")),
+    "v2_sens": (SensitivityChart, lambda d: (d["v2_sens"], "V2")),
+    "elasticities": (ElasticityChart, lambda d: (d["elasticities"],)),
+    "obstacle_band": (BandPlot, lambda d: (d["obstacle_band"], d["vy0_kmh"])),
+    "two_vehicle_band": (BandPlot, lambda d: (d["two_vehicle_band"], d["vy0_kmh"], d["variant"])),
+}
+FIGURES = tuple(FIGURE_PARTS)
+#: The figures that depend on the impact (V_y0, Δt, §2.2); the others only on the vehicle and the spreads.
+BAND_FIGURES = ("obstacle_band", "two_vehicle_band")
+#: The figures that need the §3.2 V2 samples (computed after the CVS ones; until then they show the last V2).
+V2_FIGURES = ("v2_hist", "v2_sens")
+
+
+class TabFigure:
+    """One figure of :data:`FIGURES` bound to its part of :func:`~dashboards.uncertainty_data.plot_data`:
+    ``.figure`` (Bokeh) and ``.update(data)`` (the whole plot data; the figure's sources are assigned in place)."""
+
+    def __init__(self, key, data, width=None):
+        cls, self._parts = FIGURE_PARTS[key]
+        self.key = key
+        self.chart = cls(*self._parts(data), width=width)
+        self.figure = self.chart.figure
+
+    def update(self, data):
+        self.chart.update(*self._parts(data))
+
+
+def build_figure(key, data, width=None):
+    """The :class:`TabFigure` ``key`` of ``data`` (stretching to its container, or ``width`` px wide)."""
+    return TabFigure(key, data, width=width)
+
+
+def static_models(d, width=600):
+    """Standalone Bokeh models ``{key: figure}`` of :func:`~dashboards.uncertainty_data.plot_data` (the report's
+    figures)."""
+    out = {}
+    for key in FIGURES:
+        fig = build_figure(key, d, width=width).figure
+        fig.name = f"uncertainty:{key}"
+        out[key] = fig
+    return out

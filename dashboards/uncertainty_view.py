@@ -53,7 +53,7 @@ from .data import coach_copy
 from .tables import html_text
 from .uncertainty_charts import band_plot, elasticity_chart, sensitivity_chart, speed_histogram
 from .uncertainty_data import empty_data, plot_data, spreads_table_html, summary_html
-from .uncertainty_figures import COLORS, BandPlot, ElasticityChart, SensitivityChart, SpeedHistogram
+from .uncertainty_figures import BAND_FIGURES, COLORS, FIGURE_PARTS, FIGURES, V2_FIGURES, build_figure, static_models
 from .uncertainty_worker import N_SOBOL_CVS, analysis_kwargs as _analysis_kwargs, error_text as _error_text
 from .uncertainty_worker import on_session as _on_session, outcome as _outcome, warm_later as _warm_later
 from .uncertainty_worker import worker as _worker
@@ -71,21 +71,6 @@ DEFAULT_N_V2 = defaults.N_V2
 DEFAULT_N_SOBOL_V2 = defaults.N_SOBOL_V2
 
 
-#: Each figure of the tab and the report: its class and the parts of :func:`plot_data` it shows, in order.
-FIGURE_PARTS = {
-    "cvs_hist": (SpeedHistogram, lambda d: (d["cvs"],)),
-    "v2_hist": (SpeedHistogram, lambda d: (d["v2"],)),
-    "cvs_sens": (SensitivityChart, lambda d: (d["cvs_sens"], "CVS")),
-    "v2_sens": (SensitivityChart, lambda d: (d["v2_sens"], "V2")),
-    "elasticities": (ElasticityChart, lambda d: (d["elasticities"],)),
-    "obstacle_band": (BandPlot, lambda d: (d["obstacle_band"], d["vy0_kmh"])),
-    "two_vehicle_band": (BandPlot, lambda d: (d["two_vehicle_band"], d["vy0_kmh"], d["variant"])),
-}
-FIGURES = tuple(FIGURE_PARTS)
-#: The figures that depend on the impact (V_y0, Δt, §2.2); the others only on the vehicle and the spreads.
-BAND_FIGURES = ("obstacle_band", "two_vehicle_band")
-#: The figures that need the §3.2 V2 samples (computed after the CVS ones; until then they show the last V2).
-V2_FIGURES = ("v2_hist", "v2_sens")
 #: A served session's first view: the CVS histogram in the tab's own turn, then each of these groups in
 #: reading order, its figures made one per event-loop turn off the page and put into the page together in
 #: one more turn (the card of controls with the first group). Each group costs the browser one layout of
@@ -96,35 +81,6 @@ BUILD_ORDER = ("cvs_hist",) + sum(LATER_GROUPS, ())
 #: Said on the tab while the V2 part is computed.
 V2_PENDING_TEXT = ("V2 (§3.2, 180° roll) is still being computed: its histogram, its indices and P(180° roll) "
                    "follow in a moment; the CVS figures, the k_G bands and P(90° roll) are up to date.")
-
-
-class TabFigure:
-    """One figure of :data:`FIGURES` bound to its part of :func:`plot_data`: ``.figure`` (Bokeh) and
-    ``.update(data)`` (the whole plot data; the figure's sources are assigned in place)."""
-
-    def __init__(self, key, data, width=None):
-        cls, self._parts = FIGURE_PARTS[key]
-        self.key = key
-        self.chart = cls(*self._parts(data), width=width)
-        self.figure = self.chart.figure
-
-    def update(self, data):
-        self.chart.update(*self._parts(data))
-
-
-def build_figure(key, data, width=None):
-    """The :class:`TabFigure` ``key`` of ``data`` (stretching to its container, or ``width`` px wide)."""
-    return TabFigure(key, data, width=width)
-
-
-def static_models(d, width=600):
-    """Standalone Bokeh models ``{key: figure}`` of :func:`plot_data` (the report's figures)."""
-    out = {}
-    for key in FIGURES:
-        fig = build_figure(key, d, width=width).figure
-        fig.name = f"uncertainty:{key}"
-        out[key] = fig
-    return out
 
 
 # ---- the view ----------------------------------------------------------------------------------------
