@@ -15,8 +15,11 @@ would hold the GIL that the server's one event loop, shared by every session, ne
 comes back with ``Document.add_next_tick_callback`` (Bokeh's thread-safe entry; Panel, "Set Up Manual
 Threading"). Until then the tab says in words that V2 is still being computed and the V2 figures show
 the last V2. Every analysis has a generation number: a V2 result of a superseded one is dropped, never
-painted (and cancelled if the worker has not started it). The first view builds the CVS histogram,
-then the controls, then the other figures, one per turn of the event loop, so that no turn holds it long.
+painted (and cancelled if the worker has not started it). A served tab's first view computes the CVS
+part when the tab is laid out, so the tab's first message to the page carries the CVS histogram with its
+data; the controls and the other figures are then made one per turn of the event loop (no turn holds it
+long) and put into the page in two groups (:data:`LATER_GROUPS`), one message each: every message that
+adds figures makes the browser lay out the whole tab again.
 Outside a server (a notebook, the tests) everything is computed and built in the caller's thread. The
 dashboard calls :meth:`update` only while the tab is shown (its stale/deferred mechanism); hidden,
 nothing is computed. The worker process and the CVS part's imports (SciPy, SALib, ~1.3 s) are warmed
@@ -31,6 +34,7 @@ from __future__ import annotations
 import math
 import threading
 import time
+from contextlib import nullcontext
 from types import SimpleNamespace
 
 import numpy as np
@@ -49,7 +53,7 @@ from .data import coach_copy
 from .tables import html_text
 from .uncertainty_charts import band_plot, elasticity_chart, sensitivity_chart, speed_histogram
 from .uncertainty_data import empty_data, plot_data, spreads_table_html, summary_html
-from .uncertainty_figures import COLORS, BandPlot, ElasticityChart, SensitivityChart, SpeedHistogram
+from .uncertainty_figures import BAND_FIGURES, COLORS, FIGURE_PARTS, FIGURES, V2_FIGURES, build_figure, static_models
 from .uncertainty_worker import N_SOBOL_CVS, analysis_kwargs as _analysis_kwargs, error_text as _error_text
 from .uncertainty_worker import on_session as _on_session, outcome as _outcome, warm_later as _warm_later
 from .uncertainty_worker import worker as _worker
@@ -67,55 +71,16 @@ DEFAULT_N_V2 = defaults.N_V2
 DEFAULT_N_SOBOL_V2 = defaults.N_SOBOL_V2
 
 
-#: Each figure of the tab and the report: its class and the parts of :func:`plot_data` it shows, in order.
-FIGURE_PARTS = {
-    "cvs_hist": (SpeedHistogram, lambda d: (d["cvs"],)),
-    "v2_hist": (SpeedHistogram, lambda d: (d["v2"],)),
-    "cvs_sens": (SensitivityChart, lambda d: (d["cvs_sens"], "CVS")),
-    "v2_sens": (SensitivityChart, lambda d: (d["v2_sens"], "V2")),
-    "elasticities": (ElasticityChart, lambda d: (d["elasticities"],)),
-    "obstacle_band": (BandPlot, lambda d: (d["obstacle_band"], d["vy0_kmh"])),
-    "two_vehicle_band": (BandPlot, lambda d: (d["two_vehicle_band"], d["vy0_kmh"], d["variant"])),
-}
-FIGURES = tuple(FIGURE_PARTS)
-#: The figures that depend on the impact (V_y0, Δt, §2.2); the others only on the vehicle and the spreads.
-BAND_FIGURES = ("obstacle_band", "two_vehicle_band")
-#: The figures that need the §3.2 V2 samples (computed after the CVS ones; until then they show the last V2).
-V2_FIGURES = ("v2_hist", "v2_sens")
-#: The order in which a served session's first view builds the figures, one per event-loop turn.
-BUILD_ORDER = ("cvs_hist", "obstacle_band", "cvs_sens", "two_vehicle_band", "elasticities", "v2_hist", "v2_sens")
+#: A served session's first view: the CVS histogram in the tab's own turn, then each of these groups in
+#: reading order, its figures made one per event-loop turn off the page and put into the page together in
+#: one more turn (the card of controls with the first group). Each group costs the browser one layout of
+#: the tab; one group for all held the server's loop for ~0.4 s, and the page for over a second.
+LATER_GROUPS = (("v2_hist", "cvs_sens", "v2_sens"), ("elasticities", "obstacle_band", "two_vehicle_band"))
+#: The order in which the first view builds the figures.
+BUILD_ORDER = ("cvs_hist",) + sum(LATER_GROUPS, ())
 #: Said on the tab while the V2 part is computed.
 V2_PENDING_TEXT = ("V2 (§3.2, 180° roll) is still being computed: its histogram, its indices and P(180° roll) "
                    "follow in a moment; the CVS figures, the k_G bands and P(90° roll) are up to date.")
-
-
-class TabFigure:
-    """One figure of :data:`FIGURES` bound to its part of :func:`plot_data`: ``.figure`` (Bokeh) and
-    ``.update(data)`` (the whole plot data; the figure's sources are assigned in place)."""
-
-    def __init__(self, key, data, width=None):
-        cls, self._parts = FIGURE_PARTS[key]
-        self.key = key
-        self.chart = cls(*self._parts(data), width=width)
-        self.figure = self.chart.figure
-
-    def update(self, data):
-        self.chart.update(*self._parts(data))
-
-
-def build_figure(key, data, width=None):
-    """The :class:`TabFigure` ``key`` of ``data`` (stretching to its container, or ``width`` px wide)."""
-    return TabFigure(key, data, width=width)
-
-
-def static_models(d, width=600):
-    """Standalone Bokeh models ``{key: figure}`` of :func:`plot_data` (the report's figures)."""
-    out = {}
-    for key in FIGURES:
-        fig = build_figure(key, d, width=width).figure
-        fig.name = f"uncertainty:{key}"
-        out[key] = fig
-    return out
 
 
 # ---- the view ----------------------------------------------------------------------------------------
@@ -184,12 +149,14 @@ class UncertaintyView(pn.viewable.Viewer):
         self.n_updates = 0
         self.n_partial_updates = 0  # updates that recomputed only the k_G bands and the probabilities
         self._result_key = None
+        self._requested = None  # (speeds key, impact key) of the analysis shown or being computed
         self.last_seconds = math.nan
         self.stale = True
         self._following = False
         self._figures = None  # {key: TabFigure}, made when first shown
         self._slots = {}  # {key: (row, index)}: where each figure goes in the layout
         self._turns = []  # the parts of the first view still to build, one per event-loop turn
+        self._attach = []  # what puts the parts built in those turns into the page (with the next group)
         self._turning = False
         self._rest_generation = 0  # the deferred rest of a whole update (see _push)
         self._layout = None
@@ -245,7 +212,8 @@ class UncertaintyView(pn.viewable.Viewer):
     def update(self):
         """Bring the analysis up to date with the scenario and the controls, and show it (when shown).
 
-        Only the impact changed: the bands and probabilities, here and now. Otherwise, in a served session,
+        Nothing changed since the analysis shown or being computed: nothing is done. Only the impact
+        changed: the bands and probabilities, here and now. Otherwise, in a served session,
         the CVS part (CVS, its indices, the k_G bands, P(90°)) here and now if it is small (up to
         :data:`CVS_IN_SESSION_MAX_SAMPLES` samples: a few tens of ms), else in the worker process first;
         then the whole analysis with the §3.2 V2 in the worker, shown when it arrives unless a newer
@@ -254,6 +222,10 @@ class UncertaintyView(pn.viewable.Viewer):
         t0 = time.perf_counter()
         self._follow_body_height()
         request = self._analysis_request()
+        keys = (request["key"], request["impact_key"])
+        if keys == self._requested and not self.error:
+            return self.data  # shown or in the worker already (a served tab computes when first shown)
+        self._requested = keys
         if self.result is not None and request["key"] == self._result_key:
             self._show(request, *self._compute(request, partial=True), t0, partial=True)
             return self.data
@@ -475,7 +447,11 @@ class UncertaintyView(pn.viewable.Viewer):
     def __panel__(self):
         if self._layout is None:
             self._layout = self._build()
-            if self.active:  # standalone (a notebook): shown now; in the dashboard, when its tab opens
+            if self.active and _session_document() is not None and self.result is None:
+                # a served tab opened: computed now, so that the tab's first message to the page carries
+                # the CVS histogram with its data (one layout of the tab in the browser, not two)
+                self.update()
+            elif self.active:  # standalone (a notebook): shown now; in the dashboard, when its tab opens
                 self._push()
         return self._layout
 
@@ -495,13 +471,19 @@ class UncertaintyView(pn.viewable.Viewer):
         # the card keeps about its final height until its controls arrive (the figures below do not jump)
         holder = pn.Column(sizing_mode="stretch_width", min_height=CONTROLS_HEIGHT, margin=0)
 
-        def build_controls():  # the spreads and counts as one card of native inputs, each spread with its basis
+        def make_controls():  # the spreads and counts as one card of native inputs, each spread with its basis
             card = self._controls = ControlCard("Spreads and samples", self._control_widgets(),
                                                 css_classes=["rv-u-controls"])
             card.notes = self._basis_notes()
-            holder.objects, holder.min_height = [card], None
 
-        self._in_turns([build_controls])
+        def show_controls():
+            holder.objects, holder.min_height = [self._controls], None
+
+        self._in_turns([make_controls])
+        if self._controls is not None:  # made now (outside a server): shown now
+            show_controls()
+        else:
+            self._attach.append(show_controls)
         return pn.Column(
             intro, holder, p["error"], p["status"], p["summary"], self._figure_area,
             pn.Card(p["spreads"], title="Spreads with their basis", sizing_mode="stretch_width", collapsed=True),
@@ -540,32 +522,46 @@ class UncertaintyView(pn.viewable.Viewer):
                 pn.Row(slots["obstacle_band"], slots["two_vehicle_band"], sizing_mode="stretch_width")]
         self._slots = {key: (row, list(row).index(slot)) for row in rows for key, slot in slots.items() if slot in row}
         self._figure_area[:] = rows
-        steps = [lambda key=key: self._build_figure(key) for key in BUILD_ORDER]
-        self._in_turns(steps[:1], first=True)  # the CVS histogram before the controls still to come
-        self._in_turns(steps[1:])
+        first = BUILD_ORDER[0]
+        self._make_figure(first)  # in the tab's own turn: its first message to the page shows the histogram
+        self._show_figure(first)
+        for group in LATER_GROUPS:
+            self._in_turns([lambda key=key: self._make_figure(key) for key in group]
+                           + [lambda group=group: self._attach_group(group)])
 
-    def _build_figure(self, key):
+    def _make_figure(self, key):
+        """Figure ``key`` and its pane, not yet in the page (updated in place like the shown ones)."""
         fig = self._figures[key] = build_figure(key, self._figure_data(key))
-        pane = self._panes[key] = pn.pane.Bokeh(fig.figure, sizing_mode="stretch_width", css_classes=[f"rv-u-{key}"])
-        row, index = self._slots[key]
-        row[index] = pane
+        self._panes[key] = pn.pane.Bokeh(fig.figure, sizing_mode="stretch_width", css_classes=[f"rv-u-{key}"])
 
-    def _in_turns(self, steps, first=False):
-        """Run ``steps`` (callables) after the ones queued before (``first``: before them): in a served
-        session one per turn of the event loop, :data:`BUILD_GAP_MS` apart; elsewhere now. The loop is shared by every session, and the
+    def _show_figure(self, key):
+        row, index = self._slots[key]
+        row[index] = self._panes[key]
+
+    def _attach_group(self, keys):
+        """Figures ``keys`` (made in the turns before) and the parts waiting in :attr:`_attach` put into
+        the page at once: one message, so the browser lays the tab out once for them, not once per part
+        (each layout of the tab costs the page a few hundred ms, and it paints its figures again)."""
+        steps, self._attach = self._attach + [lambda key=key: self._show_figure(key) for key in keys], []
+        doc = _session_document()
+        # one recomputation of the document's models at the end, not one per part (each walks them all)
+        with pn.io.hold(), (doc.models.freeze() if doc is not None else nullcontext()):
+            for step in steps:
+                step()
+
+    def _in_turns(self, steps):
+        """Run ``steps`` (callables) after the ones queued before: in a served session one per turn of the
+        event loop, :data:`BUILD_GAP_MS` apart; elsewhere now. The loop is shared by every session, and the
         whole tab built in one turn held it for a second or more (another session's slider waited)."""
         doc = _session_document()
         if doc is None:
             for step in steps:
                 step()
             return
-        if first:
-            self._turns[:0] = steps
-        else:
-            self._turns.extend(steps)
+        self._turns.extend(steps)
         if not self._turning:
             self._turning = True
-            _on_session(doc, self._next_turn, doc)
+            _on_session(doc, self._next_turn, doc, delay_ms=FIRST_TURN_DELAY_MS)
 
     def _next_turn(self, doc):
         if self._turns:
@@ -582,6 +578,10 @@ CVS_IN_SESSION_MAX_SAMPLES = 4096
 CONTROLS_HEIGHT = 620
 #: Milliseconds between the turns of a first view (other sessions' events are served in between) [ms].
 BUILD_GAP_MS = 30
+#: The turns after the tab's own start this much later: the browser lays out the tab and paints the CVS
+#: histogram first (0.25–0.5 s here, more under load), and a message of figures arriving meanwhile holds
+#: that paint back; the first group then follows ~0.25 s of turns later still [ms].
+FIRST_TURN_DELAY_MS = 500
 
 
 def _session_document():
