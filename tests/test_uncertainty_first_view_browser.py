@@ -63,7 +63,7 @@ def page(browser, server):
 def test_first_view_reaches_the_page_in_three_messages_the_cvs_histogram_in_the_first(page):
     page.evaluate(HIST_WATCH_JS)
     page.frames_in.clear()
-    page.locator(".bk-tab", has_text="Uncertainty").first.click()
+    page.locator(".rv-tab", has_text="Uncertainty").first.click()
     names = [f"uncertainty:{key}" for key in FIGURES]
     page.wait_for_function(FIGURES_JS, arg=names, timeout=60000)
     page.wait_for_timeout(1500)  # anything still on its way
