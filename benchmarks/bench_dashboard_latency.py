@@ -39,7 +39,8 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))  # run as a script from a checkout
-from dashboards.testing import free_port, panel_serve_command, stop_server, wait_until_serving  # noqa: E402
+from dashboards.testing import (free_port, other_checkout, panel_serve_command, stop_server,  # noqa: E402
+                                wait_until_serving)
 CHROMIUM = os.environ.get("ROLLOVER_CHROMIUM", "/usr/bin/chromium")
 CHROMIUM_ARGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
                  "--disable-background-networking", "--disable-component-update", "--disable-sync"]
@@ -100,13 +101,20 @@ def percentile(xs, q):
     return xs[lo] + (xs[hi] - xs[lo]) * (k - lo)
 
 
-def open_app(page, url, ready_source):
-    """Open ``url`` and warm it up; returns the first load [ms] (navigation to the plot's source in the page)."""
+# the page's V_y0 control (a sidebar card's input, drawn by the page's script) is in the page
+CONTROL_JS = """() => ((window.__rollover_controls || {})['lateral_speed'] || []).some(c => c.el.isConnected)"""
+
+
+def open_app(page, url, ready_source, card=True):
+    """Open ``url`` and warm it up once ``ready_source`` (and with ``card``, the dashboard's V_y0 control) is in
+    the page; returns the first load [ms] (navigation to the plot's source in the page)."""
     t0 = time.perf_counter()
     page.goto(url)
     page.wait_for_function(f"() => window.Bokeh && Bokeh.documents.length > 0 && "
                            f"Bokeh.documents[0].get_model_by_name('{ready_source}') != null", timeout=60000)
     first_load = (time.perf_counter() - t0) * 1e3
+    if card:
+        page.wait_for_function(CONTROL_JS, timeout=60000)
     page.wait_for_timeout(1500)
     # warm up the JIT and the server's caches
     page.evaluate(MEASURE_JS, dict(cls="rv-w-lateral_speed", source=ready_source, values=[14.0, 18.0, 15.0], gap=300))
@@ -164,6 +172,7 @@ def main(argv=None):
                                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         before = None
         if args.before:
+            args.before = other_checkout(args.before)
             b_port = free_port()
             before = subprocess.Popen(panel_serve_command(args.before / "app.py", port=b_port), cwd=args.before,
                                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
@@ -190,7 +199,7 @@ def main(argv=None):
                     pages, first_loads = {}, {}
                     for name, url, src in configs:
                         pages[name] = browser.new_page(viewport={"width": 1400, "height": 1000})
-                        first_loads[name] = open_app(pages[name], url, src)
+                        first_loads[name] = open_app(pages[name], url, src, card=url.split("?")[0].endswith("/app"))
                     for r in range(rounds):
                         values = [15.0 + (2.5 + 0.1 * (i + r)) * (1 if i % 2 else -1) for i in range(per_round)]
                         for name, _, src in configs:

@@ -18,6 +18,8 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+from dashboards.testing import other_checkout  # noqa: E402
 CHROMIUM = os.environ.get("ROLLOVER_CHROMIUM", "/usr/bin/chromium")
 WRITE = ("import sys, time; from dashboards.report import report_html; from rollover import Scenario; "
          "t0 = time.perf_counter(); text = report_html(Scenario()); t1 = time.perf_counter(); "
@@ -60,7 +62,7 @@ def main(argv=None):
     ap.add_argument("--baseline", type=Path)
     ap.add_argument("--rounds", type=int, default=3)
     args = ap.parse_args(argv)
-    roots = {"this checkout": ROOT} if args.baseline is None else {"baseline": args.baseline.resolve(),
+    roots = {"this checkout": ROOT} if args.baseline is None else {"baseline": other_checkout(args.baseline),
                                                                    "this checkout": ROOT}
     from playwright.sync_api import sync_playwright
 

@@ -47,7 +47,8 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))  # run as a script from a checkout
-from dashboards.testing import free_port, panel_serve_command, stop_server, wait_until_serving  # noqa: E402
+from dashboards.testing import (free_port, other_checkout, panel_serve_command, stop_server,  # noqa: E402
+                                wait_until_serving)
 
 CHROMIUM = os.environ.get("ROLLOVER_CHROMIUM", "/usr/bin/chromium")
 CHROMIUM_ARGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
@@ -389,6 +390,7 @@ def main(argv=None):
         d_url, r_url = f"http://127.0.0.1:{d_port}/app", f"http://127.0.0.1:{r_port}/one_figure"
         old = b_url = None
         if args.before:
+            args.before = other_checkout(args.before)
             b_port = free_port()
             b_url = f"http://127.0.0.1:{b_port}/app"
             b_log = open(Path(tmp) / "before.log", "w")

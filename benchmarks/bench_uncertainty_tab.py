@@ -31,30 +31,16 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bench_dashboard_latency import CHROMIUM, CHROMIUM_ARGS, MEASURE_JS  # noqa: E402
+from bench_dashboard_latency import CHROMIUM, CHROMIUM_ARGS, MEASURE_JS, open_app  # noqa: E402
 
-from dashboards.testing import free_port, panel_serve_command, stop_server, wait_until_serving  # noqa: E402
+from dashboards.testing import (free_port, other_checkout, panel_serve_command, stop_server,  # noqa: E402
+                                wait_until_serving)
 
 CURRENT = "obstacle_vy0:current"
 HIST = "uncertainty:CVS_hist"
 BAND = "uncertainty:k_G_median"
 FILLED_JS = f"""() => {{ const s = Bokeh.documents[0].get_model_by_name('{HIST}');
   return s != null && s.data.top != null && Array.from(s.data.top).reduce((a, b) => a + b, 0) > 0; }}"""
-
-
-# the page's V_y0 control (a sidebar card's input, drawn by the page's script) is in the page
-CONTROL_JS = """() => ((window.__rollover_controls || {})['lateral_speed'] || []).some(c => c.el.isConnected)"""
-
-
-def open_app(page, url, ready_source):
-    """Open ``url``; once ``ready_source`` and the V_y0 control are in the page, warm it up as
-    :func:`bench_dashboard_latency.open_app` does (three V_y0 moves)."""
-    page.goto(url)
-    page.wait_for_function(f"() => window.Bokeh && Bokeh.documents.length > 0 && "
-                           f"Bokeh.documents[0].get_model_by_name('{ready_source}') != null", timeout=60000)
-    page.wait_for_function(CONTROL_JS, timeout=60000)
-    page.wait_for_timeout(1500)
-    page.evaluate(MEASURE_JS, dict(cls="rv-w-lateral_speed", source=ready_source, values=[14.0, 18.0, 15.0], gap=300))
 
 
 def start(root, port):
@@ -106,7 +92,7 @@ def main(argv=None):
     args = ap.parse_args(argv)
     roots = {"this checkout": ROOT}
     if args.baseline:
-        roots = {"baseline": args.baseline.resolve(), **roots}
+        roots = {"baseline": other_checkout(args.baseline), **roots}
     from playwright.sync_api import sync_playwright
 
     servers, bases = {}, {}

@@ -18,12 +18,31 @@ import sys
 import time
 import urllib.request
 from html.parser import HTMLParser
+from pathlib import Path
 
-__all__ = ["free_port", "panel_serve_command", "wait_until_serving", "stop_server", "wait_for", "raw_request",
+__all__ = ["other_checkout", "free_port", "panel_serve_command", "wait_until_serving", "stop_server", "wait_for",
+           "raw_request",
            "raw_response", "upgrade_headers", "websocket_upgrade", "session_token", "EVIL", "HostProbe", "HOST_PROBES",
            "probe_outcome", "run_host_probes", "autoload_probe", "INJECTION_PAYLOADS", "FORMULA_STARTS",
            "FORMULA_PAYLOADS", "MarkupCensus", "live_elements", "formula_cells", "payload_coach",
            "fleet_rows"]
+
+
+def other_checkout(root):
+    """``root`` (a path), another checkout of the project a benchmark runs with ``PYTHONPATH=root``, once it
+    reads its own assets. An editable install of this checkout maps ``rollover.assets`` here, and a checkout
+    unpacked with ``git archive`` has no ``rollover/assets``: its server would send this checkout's scripts and
+    styles with its own models. Links ``root/rollover/assets`` to ``root/assets`` where missing, and checks."""
+    root = Path(root).resolve()
+    link = root / "rollover" / "assets"
+    if not link.exists() and (root / "assets").is_dir():
+        link.symlink_to(Path("..") / "assets")
+    found = subprocess.run([sys.executable, "-c", "from rollover.resources import asset_path; "
+                            "print(asset_path('presets.json').resolve())"], cwd=root, capture_output=True, text=True,
+                           env=dict(os.environ, PYTHONPATH=str(root)), check=True).stdout.strip()
+    if not Path(found).is_relative_to(root):
+        raise RuntimeError(f"{root} reads its assets from {found}, not its own")
+    return root
 
 
 def free_port():
