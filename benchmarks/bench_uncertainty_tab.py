@@ -43,6 +43,10 @@ FILLED_JS = f"""() => {{ const s = Bokeh.documents[0].get_model_by_name('{HIST}'
   return s != null && s.data.top != null && Array.from(s.data.top).reduce((a, b) => a + b, 0) > 0; }}"""
 
 
+#: A tab of the tab bar (dashboards.tab_bar), or of Bokeh's Tabs in a checkout from before it.
+TAB = ".rv-tab, .bk-tab"
+
+
 def start(root, port):
     env = dict(os.environ, PYTHONPATH=str(root))
     proc = subprocess.Popen(panel_serve_command(root / "app.py", port=port), cwd=root, env=env,
@@ -58,7 +62,7 @@ def start(root, port):
 def open_tab(page):
     """Click the Uncertainty tab; ms until the CVS histogram is painted with data."""
     t0 = time.perf_counter()
-    page.locator(".rv-tab", has_text="Uncertainty").first.click()
+    page.locator(TAB, has_text="Uncertainty").first.click()
     page.wait_for_function(FILLED_JS, timeout=120000)
     page.evaluate("() => new Promise(r => requestAnimationFrame(() => setTimeout(r, 0)))")
     return (time.perf_counter() - t0) * 1e3
@@ -74,7 +78,7 @@ def other_session_wait(browser, base):
     open_app(waiting, f"{base}/app", CURRENT)
     opening = browser.new_page(viewport={"width": 1400, "height": 1000})
     open_app(opening, f"{base}/app", CURRENT)
-    opening.locator(".rv-tab", has_text="Uncertainty").first.click(no_wait_after=True)
+    opening.locator(TAB, has_text="Uncertainty").first.click(no_wait_after=True)
     waiting.wait_for_timeout(150)
     ms = times(waiting, "rv-w-lateral_speed", CURRENT, [23.0], 0)[0]
     opening.wait_for_function(FILLED_JS, timeout=120000)
