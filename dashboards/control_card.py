@@ -87,7 +87,7 @@ def control_item(key, kind, widget, key_step=None, note=None):
     "check" or "button"), whose value ``widget`` (a Panel widget, in its display unit) holds; ``note``: the key
     of its note. Two kinds hold no value (``widget`` None): "note" (a note on its own) and "extra" (the card's
     ``extra`` page element, e.g. file buttons)."""
-    label = key if widget is None else (widget.label if kind == "button" else widget.name) or key
+    label = "" if widget is None else (widget.label if kind == "button" else widget.name) or key
     item = dict(key=key, kind=kind, label=label, note=note)
     if kind == "slider":
         fmt = widget.format if isinstance(widget.format, str) else ""

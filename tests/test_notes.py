@@ -67,7 +67,11 @@ def test_no_python_identifier_reaches_the_dashboards_text():
     # the text a reader sees (markup stripped: an attribute such as data-basis="cg_height" is not shown)
     shown = {f"{type(p).__name__} {' '.join(p.css_classes)} {i}": re.sub(r"<[^>]*>", " ", p.object)
              for i, p in enumerate(panes)}
-    shown |= {f"note {k}": p.object for k, p in dash.control_notes.notes.items()}
-    assert "Body height H" in shown["note preset"]
+    # the sidebar's notes, control labels and card titles (drawn by its control card, not panes)
+    shown |= {f"note {k}": re.sub(r"<[^>]*>", " ", text) for k, text in dash.control_notes.texts.items()}
+    cards = {id(card): card for card in dash.control_cards.values()}.values()
+    shown |= {f"control {item['key']}": item["label"] for card in cards for item in card.items}
+    shown |= {f"card {title}": title for card in cards for title in card.titles}
+    assert "Body height H" in shown["note preset"] and "Mass m [kg]" in shown["control mass"]
     leaks = {key: [n for n in IDENTIFIERS if n in text] for key, text in shown.items()}
     assert {k: v for k, v in leaks.items() if v} == {}
