@@ -142,8 +142,7 @@ class RolloverDashboard(pn.viewable.Viewer):
         self.vehicle = VehicleCard(pn.widgets.Select.from_param(self.param.preset, css_classes=["rv-w-preset"],
                                                                 sizing_mode="stretch_width"),
                                    self.reset, self.load_vehicle_file, origin=self.preset, scenario=s)
-        self.control_notes = ControlNotes(scenario=s, in_cards=CONTROL_NOTES,
-                                          more={"vehicle_notes": self.vehicle.notes_text})
+        self.control_notes = ControlNotes(scenario=s, more={"vehicle_notes": self.vehicle.notes_text})
         self.compare_view = CompareView(self.vehicle.uploaded, scenario=s, **fig)
         if not sch.lazy:
             self.compare_view.build()

@@ -262,15 +262,14 @@ class ValidityView(pn.viewable.Viewer):
 
 class ControlNotes(pn.viewable.Viewer):
     """The sidebar's notes under the controls (:func:`rollover.notes.control_notes`, the preset's provenance,
-    and the notes ``more`` gives, e.g. the vehicle's): ``texts[note key]`` the HTML of each; ``notes[key]`` an HTML pane for a note shown on its own (the
-    preset's), and each :class:`~dashboards.control_card.ControlCard` in ``cards`` shows its controls' notes."""
+    and the notes ``more`` gives, e.g. the vehicle's): ``texts[note key]`` the HTML of each; each
+    :class:`~dashboards.control_card.ControlCard` in ``cards`` shows its controls' notes."""
 
     scenario = param.ClassSelector(class_=Scenario, doc="The scenario described.")
     texts = param.Dict(default={}, doc="Note key -> its note (HTML; empty for none).")
 
-    def __init__(self, in_cards=(), more=None, **params):
+    def __init__(self, more=None, **params):
         super().__init__(**params)
-        self.notes = {k: _html(f"rv-note-{k}", margin=(0, 10)) for k in CONTROL_NOTES if k not in in_cards}
         self.cards = []
         self._more = dict(more or {})  # note key -> a callable giving its HTML (e.g. the vehicle's notes)
 
@@ -284,16 +283,13 @@ class ControlNotes(pn.viewable.Viewer):
         self.texts = texts = {k: f'<div class="rv-ctl-note">{html.escape(notes[k])}</div>' if notes.get(k) else ""
                               for k in CONTROL_NOTES}
         texts.update({k: text() for k, text in self._more.items()})
-        for key, pane in self.notes.items():
-            if pane.object != texts[key]:
-                pane.object = texts[key]
         for card in self.cards:
             shown = {k: texts[k] for k in card.note_keys}
             if shown != card.notes:
                 card.notes = shown
 
     def __panel__(self):
-        return pn.Column(*self.notes.values(), sizing_mode="stretch_width")
+        return pn.Column(*self.cards, sizing_mode="stretch_width")  # the notes are shown by their cards
 
 
 class EquationsView(pn.viewable.Viewer):
