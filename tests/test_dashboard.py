@@ -495,8 +495,8 @@ def test_served_first_document_stays_small(monkeypatch):
     the 15 sliders and the row holding the two 30, the About & glossary disclosure 1 (256); the k–Δt
     figure's no-force bands of every status one renderer, not one per status: 236; each sidebar card of controls
     one page element of native inputs (dashboards.control_card), where its sliders, boxes, rows, notes, labels,
-    choices and card were about a dozen models each: 166; the cross-section an SVG drawing in one HTML pane, where
-    its bare Plot, sources, glyphs and annotations were 31: 136; the four cards of controls one page element: 130; the tab bar one page element and the open tab's
+    choices and card were about a dozen models each: 166; the cross-section an SVG drawing in one HTML pane, in
+    place of its bare Plot, sources, glyphs and annotations (27 models fewer): 136; the four cards of controls one page element: 130; the tab bar one page element and the open tab's
     panel, where Panel's Tabs made a panel model per tab and a placeholder per hidden tab: 111; the Vehicle card
     a card of the same element (its Card, Select, button and note panes gone): 104."""
     from bokeh.models import CheckboxGroup, GlyphRenderer, Plot
