@@ -17,6 +17,15 @@ function spoken(item, value) {
   return item.unit && item.unit !== "-" ? `${v} ${item.unit}` : `${v}`
 }
 
+// A typed-value box the person is editing (typed into since its last change was sent) keeps its text
+// when the server answers for another control; once sent, the answer shows (a refused value snaps back).
+function typing_box(box) {
+  box.addEventListener("input", () => { box.__rv_dirty = true })
+  box.addEventListener("change", () => { box.__rv_dirty = false })
+  return box
+}
+function editing(box) { return box.__rv_dirty === true && box.getRootNode().activeElement === box }
+
 function element(tag, cls, text) {
   const el = document.createElement(tag)
   if (cls) { el.className = cls }
@@ -81,7 +90,7 @@ export function render({ model, el }) {
     function show(value, from_server) {
       range.setAttribute("aria-valuetext", spoken(item, value))
       if (!(from_server && state.dragging)) { range.value = value; shown.textContent = format(item, value) }
-      box.value = Number(Number(value).toPrecision(12))
+      if (!(from_server && editing(box))) { box.value = Number(Number(value).toPrecision(12)) }
     }
     // a drag sends at most one value per animation frame (the latest)
     function send_soon(value) {
@@ -121,7 +130,7 @@ export function render({ model, el }) {
       show(v, false)
       send(item.key, v)
     })
-    box.addEventListener("change", () => { send(item.key, typed(box)) })
+    typing_box(box).addEventListener("change", () => { send(item.key, typed(box)) })
     return {row, show, control: {start: item.start, end: item.end, set: (v) => { show(v, false); send(item.key, v) }}}
   }
 
@@ -160,8 +169,10 @@ export function render({ model, el }) {
     box.step = item.step
     wrap.append(element("span", "rv-number-label", item.label), box)
     line.append(wrap)
-    box.addEventListener("change", () => { send(item.key, typed(box)) })
-    const show = (value) => { box.value = Number(Number(value).toPrecision(12)) }
+    typing_box(box).addEventListener("change", () => { send(item.key, typed(box)) })
+    const show = (value, from_server) => {
+      if (!(from_server && editing(box))) { box.value = Number(Number(value).toPrecision(12)) }
+    }
     return {row: wrap, show, control: {set: (v) => { show(v); send(item.key, v) }}}
   }
 
@@ -181,9 +192,12 @@ export function render({ model, el }) {
     })
     row.append(label, line)
     const send_pair = () => { send(item.key, ends.map(typed)) }
-    for (const box of ends) { box.addEventListener("change", send_pair) }
-    const show = (value) => {
-      if (Array.isArray(value)) { value.forEach((v, i) => { ends[i].value = Number(Number(v).toPrecision(6)) }) }
+    for (const box of ends) { typing_box(box).addEventListener("change", send_pair) }
+    const show = (value, from_server) => {
+      if (!Array.isArray(value)) { return }
+      value.forEach((v, i) => {
+        if (!(from_server && editing(ends[i]))) { ends[i].value = Number(Number(v).toPrecision(6)) }
+      })
     }
     return {row, show, control: {set: (v) => { show(v); send(item.key, v) }}}
   }

@@ -107,6 +107,23 @@ def test_a_typed_value_moves_the_model_and_a_bad_one_is_refused_in_its_unit(page
     page.evaluate(SET_JS, ["rv-w-lateral_speed", 15.0])
 
 
+def test_a_box_being_typed_in_keeps_its_text_while_another_control_is_answered(page):
+    """A person types into the V_y0 box; before they press Enter the server answers a change of another control
+    (the sidebar's controls are one page element, which shows the held values again): the typed text stays,
+    and Enter sends it."""
+    box = page.locator(".rv-w-lateral_speed-box input").first
+    box.fill("22.2")  # typed, not yet sent
+    page.evaluate(SET_JS, ["rv-w-track", 2.0])
+    wait_for(lambda: page.evaluate(VALUE_JS, "rv-w-track") == pytest.approx(2.0), "the track did not move")
+    page.wait_for_timeout(300)
+    assert box.input_value() == "22.2"
+    box.press("Enter")
+    wait_for(lambda: page.evaluate(VALUE_JS, "rv-w-lateral_speed") == pytest.approx(22.2), "the typed V_y0 was lost")
+    page.evaluate(SET_JS, ["rv-w-track", 1.9951])
+    page.evaluate(SET_JS, ["rv-w-lateral_speed", 15.0])
+    wait_for(lambda: page.evaluate(VALUE_JS, "rv-w-lateral_speed") == pytest.approx(15.0), "V_y0 back to 15 km/h")
+
+
 def test_the_file_input_stays_inside_its_card(page):
     card = page.locator(".rv-sidebar .rv-card").first.bounding_box()  # the Vehicle card (dashboards.control_card)
     field = page.locator(".rv-w-vehicle_upload input[type=file]").first.bounding_box()
