@@ -57,10 +57,6 @@ class LazyMessage:
         self._make, self._pane, self._on_made = make, None, []
 
     @property
-    def made(self):
-        return self._pane is not None
-
-    @property
     def pane(self):
         if self._pane is None:
             self._pane = self._make()
