@@ -7,12 +7,13 @@ card, or the sidebar's four cards together, is one Panel object and one Bokeh mo
 card with a slider, a typed-value box, their row and a note per control were about twenty (the
 sidebar was most of a session's models and most of its build time).
 
-The values live where they did: each control has its Panel widget (``controls.slider``,
-``controls.choice``, ``controls.duration_input``, a Checkbox), linked to the model's parameter and
-guarded by the :class:`~dashboards.controls.InputGuard`, which is not placed on the page (a notebook
-cell may show it). What the page sends (a message ``{key, value}``) goes through that widget's client
-path (:func:`dashboards.panel_compat.client_change`), so the guard's checks and messages are the same;
-the card then shows the value the widget holds, which snaps a refused value back.
+The values live in the model's parameters. Each control has a Panel widget (``controls.slider``,
+``controls.choice``, ``controls.duration_input``, a Checkbox) linked to its parameter and guarded by the
+:class:`~dashboards.controls.InputGuard`; it is not placed on the page (a notebook cell may show it). A
+sidebar control's widget is made on first use (:class:`~dashboards.controls.ParameterControl`: the card is
+drawn from the parameter's declaration). What the page sends (a message ``{key, value}``) goes through that
+widget's client path (:func:`dashboards.panel_compat.client_change`), so the guard's checks and messages are
+the same; the card then shows the value held, which snaps a refused value back.
 """
 from __future__ import annotations
 
@@ -25,7 +26,7 @@ from panel.custom import Child, JSComponent
 from rollover.resources import read_asset_text
 
 from . import panel_compat as compat
-from .controls import label_name_unit
+from .controls import LazyWidgets, label_name_unit
 
 __all__ = ["ControlCard", "CONTROL_CARD_JS", "CONTROL_CARD_CSS", "control_item"]
 
@@ -82,35 +83,74 @@ def _decimals(number_format):
     return len(m.group(1)) if m else 0
 
 
-def control_item(key, kind, widget, key_step=None, note=None):
+def _described(kind, widget):
+    """What :func:`control_item` reads of a Panel widget (as :meth:`ParameterControl.describe` gives it)."""
+    if kind == "button":
+        return dict(label=widget.label)
+    out = dict(label=widget.name)
+    if kind == "slider":
+        out.update(start=widget.start, end=widget.end, step=widget.step, format=widget.format)
+    elif kind in ("number", "range"):
+        out.update(step=widget.step)
+    elif kind in ("choice", "select"):
+        out.update(labels=list(widget.labels))
+    return out
+
+
+class _WidgetControl:
+    """A control whose Panel widget exists already (the interface of :class:`dashboards.controls.ParameterControl`)."""
+
+    made = True
+
+    def __init__(self, kind, widget):
+        self.kind, self.widget = kind, widget
+
+    def describe(self):
+        return _described(self.kind, self.widget)
+
+    def page_value(self):
+        if self.kind == "button":
+            return None
+        return compat.widget_properties(self.widget, {"value": self.widget.value}).get(_PROPERTY[self.kind])
+
+    def watch(self, callback):
+        self.widget.param.watch(lambda event: callback(), "value")
+
+
+def control_item(key, kind, control, key_step=None, note=None):
     """What the page needs to draw control ``key`` of ``kind`` ("slider", "number", "range", "choice", "select",
-    "check" or "button"), whose value ``widget`` (a Panel widget, in its display unit) holds; ``note``: the key
-    of its note. Two kinds hold no value (``widget`` None): "note" (a note on its own) and "extra" (the card's
+    "check" or "button"), whose value ``control`` holds: a Panel widget (in its display unit) or a
+    :class:`~dashboards.controls.ParameterControl` (its widget made on first use); ``note``: the key of its
+    note. Two kinds hold no value (``control`` None): "note" (a note on its own) and "extra" (the card's
     ``extra`` page element, e.g. file buttons)."""
-    label = "" if widget is None else (widget.label if kind == "button" else widget.name) or key
+    if control is not None and not hasattr(control, "describe"):
+        control = _WidgetControl(kind, control)
+    d = {} if control is None else control.describe()
+    label = d.get("label") or key
     item = dict(key=key, kind=kind, label=label, note=note)
     if kind == "slider":
-        fmt = widget.format if isinstance(widget.format, str) else ""
-        item.update(unit=label_name_unit(label)[1], start=float(widget.start), end=float(widget.end),
-                    step=float(widget.step), key_step=float(key_step), decimals=_decimals(fmt), grouping="," in fmt)
+        fmt = d["format"] if isinstance(d["format"], str) else ""
+        item.update(unit=label_name_unit(label)[1], start=float(d["start"]), end=float(d["end"]),
+                    step=float(d["step"]), key_step=float(key_step), decimals=_decimals(fmt), grouping="," in fmt)
     elif kind == "number":
-        item.update(step=float(widget.step))
+        item.update(step=float(d["step"]))
     elif kind == "range":
-        item.update(step=float(widget.step), unit=label_name_unit(label)[1])
+        item.update(step=float(d["step"]), unit=label_name_unit(label)[1])
     elif kind in ("choice", "select"):
-        item.update(options=list(widget.labels))
+        item.update(options=list(d["labels"]))
     return item
 
 
 class ControlCard(JSComponent):
-    """Cards of controls drawn by the browser's native inputs, their values held by Panel widgets.
+    """Cards of controls drawn by the browser's native inputs, their values held by Panel widgets or by the
+    model's parameters (:class:`~dashboards.controls.ParameterControl`, the widget made on first use).
 
     Parameters
     ----------
     title : str
         The card's title (one card).
     controls : list of tuple
-        ``(key, kind, widget, key_step, note)`` per control, in page order (see :func:`control_item`).
+        ``(key, kind, widget or ParameterControl, key_step, note)`` per control, in page order (see :func:`control_item`).
     groups : list of (str, list of tuple), optional
         Several cards in one page element instead: ``(title, controls)`` per card, in page order
         (one element, one Bokeh model, for all the sidebar's cards).
@@ -134,24 +174,32 @@ class ControlCard(JSComponent):
         params.setdefault("margin", 0)
         groups = [(title, controls)] if groups is None else list(groups)
         every = [control for _, controls in groups for control in controls]
-        self.widgets = {key: widget for key, _, widget, *_ in every if widget is not None}
+        #: Control key -> what holds its value (a widget's adapter or a ParameterControl).
+        self._controls = {key: (held if hasattr(held, "describe") else _WidgetControl(kind, held))
+                          for key, kind, held, *_ in every if held is not None}
         self._kinds = {key: kind for key, kind, *_ in every}
-        items = [dict(control_item(key, kind, widget, *rest), group=i)
-                 for i, (_, controls) in enumerate(groups) for key, kind, widget, *rest in controls]
+        items = [dict(control_item(key, kind, self._controls.get(key), *rest), group=i)
+                 for i, (_, controls) in enumerate(groups) for key, kind, held, *rest in controls]
         super().__init__(titles=[str(t) for t, _ in groups], items=items,
-                         values={k: self._shown(k) for k in self.widgets}, **params)
-        for key, widget in self.widgets.items():
-            widget.param.watch(lambda event, _key=key: self._follow(_key), "value")
+                         values={k: self._shown(k) for k in self._controls}, **params)
+        for key, control in self._controls.items():
+            control.watch(lambda _key=key: self._follow(_key))
+
+    @property
+    def widgets(self):
+        """Control key -> the Panel widget that holds its value (a lazily made one is made when looked up)."""
+        return LazyWidgets(controls=self._controls)
 
     @property
     def held_widgets(self):
-        """The widgets that hold the card's values (the input guard covers them: :meth:`dashboards.controls.InputGuard.cover`)."""
-        return list(self.widgets.values())
+        """The widgets made so far that hold the card's values (the input guard covers them:
+        :meth:`dashboards.controls.InputGuard.cover`; one made later is guarded when it is made)."""
+        return [c.widget for c in self._controls.values() if c.made]
 
     @property
     def keys(self):
         """The keys of the card's controls, in page order."""
-        return tuple(self.widgets)
+        return tuple(self._controls)
 
     @property
     def note_keys(self):
@@ -160,10 +208,7 @@ class ControlCard(JSComponent):
 
     def _shown(self, key):
         """The value of control ``key`` as the page shows it (the widget's own Bokeh property)."""
-        if self._kinds[key] == "button":
-            return None
-        widget, prop = self.widgets[key], _PROPERTY[self._kinds[key]]
-        return compat.widget_properties(widget, {"value": widget.value}).get(prop)
+        return None if self._kinds[key] == "button" else self._controls[key].page_value()
 
     def _follow(self, key):
         shown = self._shown(key)
@@ -174,11 +219,12 @@ class ControlCard(JSComponent):
         """Apply what the page sent for control ``key``: through the widget's own client path (its checks,
         its message), then answer with the value it holds (a refused value snaps back). An unknown key
         changes nothing."""
-        widget = self.widgets.get(key) if isinstance(key, str) else None
-        if widget is None:
+        control = self._controls.get(key) if isinstance(key, str) else None
+        if control is None:
             log.warning("a control card got a value for an unknown control %r", key)
             self.revision += 1
             return
+        widget = control.widget  # made (and guarded) now if it was not yet
         if self._kinds[key] == "button":  # a press is sent as true; anything else goes to the widget's checks
             try:
                 if value is True:

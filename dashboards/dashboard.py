@@ -91,10 +91,11 @@ class RolloverDashboard(pn.viewable.Viewer):
 
     Attributes
     ----------
-    widgets : dict
+    widgets : dashboards.controls.LazyWidgets
         Every control by key (the keys of :data:`dashboards.controls.SLIDERS`, plus "preset", "reset",
         "inertia_source", "variant", "duration_min", "duration_max", "log_x", "player", "compare",
-        "vehicle_download", "vehicle_upload", "csv_<figure key>").
+        "vehicle_download", "vehicle_upload", "csv_<figure key>"). A sidebar control's widget is made
+        when first looked up (or when the page first sends its value); the card draws it from its declaration.
     families : dict
         The :class:`~dashboards.tab_views.FamilyView` of each figure family, by family key.
     figures : mapping
@@ -170,25 +171,35 @@ class RolloverDashboard(pn.viewable.Viewer):
 
         self._input_message, self._url_check = warning("rv-input-message"), warning("rv-url-check")
         self.input_guard = guard = C.InputGuard(self._show_input_message)
-        w = self.widgets = {"preset": v.preset, "reset": v.reset, "vehicle_download": v.download,
-                            "vehicle_upload": v.upload, "compare": self.compare_view.choice}
+        lazy = {}  # the sidebar's controls: each widget made, and guarded, on first use (C.ParameterControl)
         for key, (owner, *_) in C.SLIDERS.items():
-            w[key] = C.slider(key, c if owner == "coach" else s)
-            guard.add(w[key], C.slider_checks(key, c if owner == "coach" else s))
+            o = c if owner == "coach" else s
+            lazy[key] = C.ParameterControl(o, key, "slider", lambda _k=key, _o=o: guard.add(
+                C.slider(_k, _o), C.slider_checks(_k, _o)))
         for spec in PARAMETERS:
-            owner = c if spec.owner == "coach" else s
+            o = c if spec.owner == "coach" else s
             if spec.control == "choice":
-                widget = w[spec.name] = C.choice(owner, spec.name, _CHOICE_LABELS.get(spec.name))
-                guard.add(widget, {"active": C.index_check(widget.name or spec.name,
-                                                           lambda _w=widget: len(_w.options))})
+                options = _CHOICE_LABELS.get(spec.name)
+
+                def make_choice(_o=o, _name=spec.name, _options=options):
+                    widget = C.choice(_o, _name, _options)
+                    return guard.add(widget, {"active": C.index_check(widget.name or _name,
+                                                                      lambda: len(widget.options))})
+                lazy[spec.name] = C.ParameterControl(o, spec.name, "choice", make_choice, options=options)
             elif spec.control == "number":
-                w[spec.name] = C.duration_input(owner, spec.name)
-                check = C.duration_check(owner, spec.name)
-                guard.add(w[spec.name], {"value": check, "value_throttled": check})
-        w["log_x"] = pn.widgets.Checkbox.from_param(self.param.log_x, css_classes=["rv-w-log_x"])
+                def make_number(_o=o, _name=spec.name):
+                    check = C.duration_check(_o, _name)
+                    return guard.add(C.duration_input(_o, _name), {"value": check, "value_throttled": check})
+                lazy[spec.name] = C.ParameterControl(o, spec.name, "number", make_number)
+
+        def make_log_x():
+            widget = pn.widgets.Checkbox.from_param(self.param.log_x, css_classes=["rv-w-log_x"])
+            return guard.add(widget, C.widget_checks(widget))
+        lazy["log_x"] = C.ParameterControl(self, "log_x", "check", make_log_x)
+        w = self.widgets = C.LazyWidgets({"preset": v.preset, "reset": v.reset, "vehicle_download": v.download,
+                                          "vehicle_upload": v.upload, "compare": self.compare_view.choice}, lazy)
         guard.add(v.preset, {"value": C.option_check(self.param.preset.label, lambda: v.preset.labels)})
         guard.add(v.reset, {"clicks": C.press_check(v.reset.label)})
-        guard.add(w["log_x"], C.widget_checks(w["log_x"]))
         choice = self.compare_view.choice
         guard.add(choice, {"value": C.choices_check("Vehicles to compare", lambda: choice.options, CV.MAX_VEHICLES)})
         motion = next((f for f in self.families.values() if f.family.key == "motion"), None)

@@ -53,15 +53,17 @@ def placed_when_shown(container, after, *panes):
 
 
 def control_cards(widgets, vehicle=None):
-    """The sidebar's cards of controls drawn from the Panel widgets ``widgets[key]`` that hold the values: the
+    """The sidebar's cards of controls drawn from what holds the values, ``widgets`` (a
+    :class:`~dashboards.controls.LazyWidgets`: a sidebar control's widget is not made here; or a dict of widgets): the
     Vehicle card (the preset, its note, reset, the file buttons of ``vehicle``, a
     :class:`~dashboards.vehicle_card.VehicleCard`, and its notes), then a card per group of
     :func:`dashboards.controls.sidebar_cards` (each slider with its typed value and its note, each choice with
     its note): a list of one :class:`~dashboards.control_card.ControlCard` that draws them all (one page element)."""
+    held = widgets.holder if isinstance(widgets, C.LazyWidgets) else widgets.__getitem__
     groups = []
     if vehicle is not None:
-        groups.append(("Vehicle", [("preset", "select", widgets["preset"], None, "preset"),
-                                   ("reset", "button", widgets["reset"], None, None),
+        groups.append(("Vehicle", [("preset", "select", held("preset"), None, "preset"),
+                                   ("reset", "button", held("reset"), None, None),
                                    ("vehicle_files", "extra", None, None, None),
                                    ("vehicle_notes", "note", None, None, "vehicle_notes")]))
     for title, specs in C.sidebar_cards(PARAMETERS).items():
@@ -69,9 +71,9 @@ def control_cards(widgets, vehicle=None):
         for spec in specs:
             note = _NOTE_OF.get(spec.name, spec.name)
             step = spec.keyboard_step if spec.control == "slider" else None
-            controls.append((spec.name, spec.control, widgets[spec.name], step,
+            controls.append((spec.name, spec.control, held(spec.name), step,
                              note if note in CONTROL_NOTES else None))
-        controls += [(key, "check", widgets[key], None, None) for key in _CARD_EXTRAS.get(title, ())]
+        controls += [(key, "check", held(key), None, None) for key in _CARD_EXTRAS.get(title, ())]
         groups.append((title, controls))
     extra = {}
     if vehicle is not None:
