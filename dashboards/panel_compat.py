@@ -19,6 +19,9 @@ hook                   what it touches                                          
 ``init_params``        ``Syncable._init_params`` (the properties of a new Bokeh    Panel's own (one
                        model), replaced by one pass (:func:`install_init_params`)  ``_synced_params`` per
                                                                                    parameter)
+``link_pass``          ``Callback._process_callbacks`` in ``Viewable.               Panel's own (every model
+                       _preprocessing_hooks`` and ``Callback.registry``             of every new root walked)
+                       (:func:`install_link_pass`)
 ``host_check``         ``pn.config``'s process-wide values                         ``pn.config`` as it is;
                        (``_param__private``), the session request's Tornado        the Host header's port;
                        request (``_request``) and its socket                       the token's headers only
@@ -36,6 +39,7 @@ __all__ = ["TESTED", "version_tuple", "in_range", "hook_enabled",
            "wrap_process_events", "client_change", "widget_models", "widget_properties", "mark_own_change",
            "guard_json_patches", "bokeh_property_lookups", "replace_attribute", "install_init_params",
            "init_params_installed", "uninstall_init_params",
+           "install_link_pass", "link_pass_installed", "uninstall_link_pass",
            "panel_dist", "wrap_notebook_diff",
            "process_wide_config", "set_process_wide_config", "arrived_request", "listening_port",
            "tornado_application"]
@@ -47,6 +51,7 @@ TESTED = {
     "notebook_cdn": ("panel", (1, 9), (1, 10)),
     "host_check": ("panel", (1, 9), (1, 10)),
     "init_params": ("panel", (1, 9), (1, 10)),
+    "link_pass": ("panel", (1, 9), (1, 10)),
 }
 _warned = set()
 
@@ -229,6 +234,68 @@ def uninstall_init_params():
         from panel.reactive import Syncable
 
         Syncable._init_params = _panel_init_params.pop()
+
+
+# ---- Panel's pass over a new root for its JS links ------------------------------------------------
+_panel_link_pass = []  # Panel's own Callback._process_callbacks (the function), while replaced
+
+
+def _link_pass_where_linked(cls, root_view, root_model, changed=None, old_models=None):
+    """Panel's link pass (``Callback._process_callbacks``), only for a root that holds a link's source.
+
+    Panel 1.9 walks every Bokeh model of every new root (and part) of every session once any ``jslink`` or
+    ``jscallback`` exists in the process (the motion player's frame callback), to find the links whose source
+    is in it. Where every link's source is a Panel object (none is a Bokeh model) and none of them is in
+    this root, that pass finds nothing and does nothing: it is skipped. Otherwise Panel's own runs."""
+    from bokeh.model import Model
+    from panel.viewable import Viewable
+
+    sources = list(cls.registry.keys())
+    if not sources:
+        return None
+    if not any(isinstance(src, Model) for src in sources):
+        here = {id(v) for v in root_view.select(Viewable)}
+        if not any(id(src) in here for src in sources):
+            return None
+    return _panel_link_pass[0](cls, root_view, root_model, changed, old_models)
+
+
+def install_link_pass():
+    """Replace Panel's link pass by :func:`_link_pass_where_linked` (the same links made, the walk skipped
+    where it finds none; in ``Viewable._preprocessing_hooks`` too if Panel has put its own there). Returns
+    True if installed (now or before), False outside the tested Panel versions."""
+    if _panel_link_pass:
+        return True
+    if not hook_enabled("link_pass"):
+        return False
+    from panel.links import Callback
+    from panel.viewable import Viewable
+
+    original = Callback.__dict__["_process_callbacks"]
+    _panel_link_pass.append(original.__func__)
+    Callback._process_callbacks = classmethod(_link_pass_where_linked)
+    hooks = Viewable._preprocessing_hooks
+    hooks[:] = [Callback._process_callbacks if getattr(h, "__func__", None) is original.__func__ else h
+                for h in hooks]
+    return True
+
+
+def link_pass_installed():
+    """True while :func:`install_link_pass` replaces Panel's own link pass."""
+    return bool(_panel_link_pass)
+
+
+def uninstall_link_pass():
+    """Put Panel's own link pass back (in the preprocessing hooks too)."""
+    if _panel_link_pass:
+        from panel.links import Callback
+        from panel.viewable import Viewable
+
+        func = _panel_link_pass.pop()
+        Callback._process_callbacks = classmethod(func)
+        hooks = Viewable._preprocessing_hooks
+        hooks[:] = [Callback._process_callbacks if getattr(h, "__func__", None) is _link_pass_where_linked else h
+                    for h in hooks]
 
 
 # ---- the notebook's stylesheets (dashboards.notebook) -------------------------------------------

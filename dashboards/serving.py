@@ -17,7 +17,8 @@ its websocket may land on different workers, and then the session is built twice
 A serving process is also made cheaper per session: Bokeh's per-session
 developer checks are off (:func:`skip_developer_checks`), Bokeh's property defaults are worked out
 once per model class (:mod:`dashboards.bokeh_defaults`), a Panel object's first model properties are
-worked out in one pass (:func:`dashboards.panel_compat.install_init_params`), and the garbage collector is warmed up,
+worked out in one pass (:func:`dashboards.panel_compat.install_init_params`), Panel's pass for JS links walks only
+a root that holds one (:func:`dashboards.panel_compat.install_link_pass`), and the garbage collector is warmed up,
 frozen and given a higher young-generation threshold (:func:`prepare_for_sessions`). ``panel serve app.py``
 gets the same at its first session (:func:`tune_serving_process`).
 """
@@ -180,11 +181,13 @@ def prepare_for_sessions(build=None):
 
 def cheaper_sessions():
     """The per-session speed-ups that leave the garbage collector alone: :func:`skip_developer_checks`, the
-    Bokeh defaults cache and Panel's one-pass first properties. Returns whether the last two are on."""
+    Bokeh defaults cache, Panel's one-pass first properties and its link pass only where a root holds a link.
+    Returns whether the last three are on."""
     skip_developer_checks()
     defaults = bokeh_defaults.install()  # a session's Bokeh defaults, worked out once per class
     one_pass = compat.install_init_params()  # a Panel object's first model properties in one pass
-    return defaults, one_pass
+    links = compat.install_link_pass()  # no walk over a new root's models where it holds no link
+    return defaults, one_pass, links
 
 
 _process_tuned = False
@@ -206,10 +209,10 @@ def tune_serving_process(build=None):
     if _process_tuned:
         return
     _process_tuned = True
-    defaults, one_pass = cheaper_sessions()
+    defaults, one_pass, links = cheaper_sessions()
     prepare_for_sessions(build)
-    log.info("serving process tuned: Bokeh defaults cache %s, one-pass Panel properties %s",
-             "on" if defaults else "off", "on" if one_pass else "off")
+    log.info("serving process tuned: Bokeh defaults cache %s, one-pass Panel properties %s, link pass where linked %s",
+             *("on" if on else "off" for on in (defaults, one_pass, links)))
 
 
 def serve_dashboard(port=5006, address="127.0.0.1", allowed_hosts=(), show=False, start=True, num_procs=1,

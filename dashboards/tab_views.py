@@ -69,6 +69,12 @@ class FigureView(pn.viewable.Viewer):
             self.figure.set_log_x(event.new)
 
 
+def _state(scenario):
+    """Every value the scenario's results depend on (its own parameters and its coach's), to compare."""
+    own = tuple((k, v) for k, v in scenario.param.values().items() if k not in ("coach", "name"))
+    return own + tuple(scenario.coach.param.values().items())
+
+
 class FamilyView(FigureView):
     """One figure family (:class:`dashboards.families.FigureFamily`): its variant note, plot, legend,
     the motion's frame player and its notes.
@@ -85,6 +91,7 @@ class FamilyView(FigureView):
         self.figure = self.plot = self.legend = self.notes = self.variant_note = self.player = None
         self.plotted = None
         self._notes_text = ""
+        self._built_from = None  # (scenario state, data) the figure was built with
 
     def has_dt_axis(self):
         return self.family.is_curve
@@ -96,6 +103,7 @@ class FamilyView(FigureView):
         fam = self.family
         try:
             first = fam.data(self.scenario)
+            self._built_from = (_state(self.scenario), first)  # the first update shows these, not computed again
         except ValueError:
             first = empty_data(fam, self.scenario)
         fig = fam.builder(fam.key, first, output_backend=self.output_backend, log_x=self.log_x, dashboard=True)
@@ -155,8 +163,9 @@ class FamilyView(FigureView):
 
     def _update(self):
         fam, fig, s = self.family, self.figure, self.scenario
+        built_from, self._built_from = self._built_from, None
         try:
-            data = fam.data(s)
+            data = built_from[1] if built_from is not None and built_from[0] == _state(s) else fam.data(s)
         except ValueError as exc:  # parameters the model rejects: blank figure, the reason as its note
             fig.update(empty_data(fam, s))
             self.plotted = None

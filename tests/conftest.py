@@ -123,21 +123,24 @@ def pytest_collection_finish(session):
 
 @contextmanager
 def _cheaper_model_defaults():
-    """Bokeh's per-class property defaults memoised and Panel's first model properties in one pass, for a
-    ``with`` block only: what a served session builds with (:func:`dashboards.serving.cheaper_sessions`,
+    """Bokeh's per-class property defaults memoised, Panel's first model properties in one pass and its link
+    pass where a root holds a link, for a ``with`` block only: what a served session builds with (:func:`dashboards.serving.cheaper_sessions`,
     minus skipping Bokeh's developer checks, which the tests keep on). Both give Bokeh's and Panel's own
     answers (tests/test_bokeh_defaults.py, tests/test_panel_compat.py); outside the block every test sees
     Bokeh and Panel as shipped."""
     from dashboards import bokeh_defaults, panel_compat
 
-    one_pass_was = panel_compat.init_params_installed()
+    one_pass_was, links_was = panel_compat.init_params_installed(), panel_compat.link_pass_installed()
     with bokeh_defaults.cached_defaults():
         panel_compat.install_init_params()
+        panel_compat.install_link_pass()
         try:
             yield
         finally:
             if not one_pass_was:
                 panel_compat.uninstall_init_params()
+            if not links_was:
+                panel_compat.uninstall_link_pass()
 
 
 @pytest.fixture

@@ -15,7 +15,8 @@ ROOT = Path(__file__).resolve().parents[1]
 #: Private attributes of Panel, Bokeh and Tornado objects the project uses, and the public method it
 #: replaces on a document (all only in panel_compat).
 PRIVATE = {"_process_events", "_models", "_changing", "_process_param_change", "_param__private",
-           "_overridden_defaults", "_request", "_default", "_tornado", "apply_json_patch", "_init_params"}
+           "_overridden_defaults", "_request", "_default", "_tornado", "apply_json_patch", "_init_params",
+           "_process_callbacks", "_preprocessing_hooks"}
 
 
 def test_only_the_compat_module_touches_private_panel_and_bokeh_attributes():
@@ -70,6 +71,9 @@ def test_outside_the_tested_range_each_hook_warns_once_and_falls_back(untested):
         assert compat.install_init_params() is False
     from panel.reactive import Syncable
     assert Syncable._init_params is not compat._init_params_one_pass
+    with pytest.warns(RuntimeWarning, match="link_pass"):
+        assert compat.install_link_pass() is False
+    assert not compat.link_pass_installed()
     with pytest.warns(RuntimeWarning, match="host_check"):
         assert compat.process_wide_config("sizing_mode") == pn.config.sizing_mode
         assert compat.arrived_request(type("R", (), {"_request": object()})()) is None
@@ -142,3 +146,71 @@ def test_init_params_install_and_uninstall():
         compat.uninstall_init_params()
     assert Syncable.__dict__["_init_params"] is panels and not compat.init_params_installed()
     assert docs[0] == docs[1]
+
+
+# ---- Panel's link pass only over a root that holds a link's source ----------------------------------
+_FRAME_JS = "console.log(cb_obj.value)"
+
+
+def _linked_and_plain_roots():
+    """A document with a root whose player has a JS callback, and one without any link."""
+    from bokeh.document import Document
+
+    player = pn.widgets.Player(start=0, end=3, value=0)
+    player.jscallback(value=_FRAME_JS)
+    doc = Document()
+    linked = pn.Column(player, pn.pane.HTML("x")).get_root(doc)
+    plain = pn.Column(pn.widgets.FloatSlider(start=0, end=1), pn.pane.HTML("y")).get_root(doc)
+    return doc, linked, plain
+
+
+def _js_callbacks(root):
+    return sorted((type(m).__name__, attr, cb.code) for m in root.references()
+                  for attr, cbs in (m.js_property_callbacks or {}).items() for cb in cbs)
+
+
+def test_the_link_pass_makes_the_same_links_and_skips_a_root_without_one():
+    from panel.links import Callback
+    from panel.viewable import Viewable
+
+    compat.uninstall_link_pass()
+    panels = Callback.__dict__["_process_callbacks"].__func__
+    try:
+        _, linked0, plain0 = _linked_and_plain_roots()  # Panel's own pass
+        before = _js_callbacks(linked0), _js_callbacks(plain0)
+        assert before[0] and any(_FRAME_JS in code for *_, code in before[0])
+        assert compat.install_link_pass() is True and compat.install_link_pass() is True
+        hooks = Viewable._preprocessing_hooks
+        assert Callback._process_callbacks in hooks and compat.link_pass_installed()
+        assert not any(getattr(h, "__func__", None) is compat._panel_link_pass[0] for h in hooks)
+        walked = []
+        compat._panel_link_pass[0] = lambda cls, view, *a: walked.append(view) or panels(cls, view, *a)
+        _, linked1, plain1 = _linked_and_plain_roots()
+        assert (_js_callbacks(linked1), _js_callbacks(plain1)) == before
+        assert len(walked) == 1  # the root with the player's link, not the plain one
+    finally:
+        compat._panel_link_pass[:] = [panels]
+        compat.uninstall_link_pass()
+    assert not compat.link_pass_installed()
+    assert not any(getattr(h, "__func__", None) is compat._link_pass_where_linked for h in Viewable._preprocessing_hooks)
+
+
+def test_the_link_pass_runs_panels_own_where_a_link_starts_at_a_bokeh_model():
+    from bokeh.document import Document
+    from bokeh.models import Div
+    from panel.links import Callback
+
+    div = Div(text="a")
+    link = Callback(div, code={"text": "x"})
+    assert compat.install_link_pass() is True
+    try:
+        walked = []
+        panels = compat._panel_link_pass[0]
+        compat._panel_link_pass[0] = lambda cls, view, *a: walked.append(view) or panels(cls, view, *a)
+        pn.Column(pn.pane.HTML("no link here")).get_root(Document())
+        assert len(walked) == 1  # a Bokeh model's link may reach any root: Panel looks
+    finally:
+        compat._panel_link_pass[:] = [panels]
+        compat.uninstall_link_pass()
+        Callback.registry.pop(div, None)
+    del link
