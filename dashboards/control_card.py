@@ -26,7 +26,7 @@ from panel.custom import Child, JSComponent
 from rollover.resources import read_asset_text
 
 from . import panel_compat as compat
-from .controls import LazyWidgets, label_name_unit
+from .controls import LazyControl, LazyWidgets, label_name_unit
 
 __all__ = ["ControlCard", "CONTROL_CARD_JS", "CONTROL_CARD_CSS", "control_item"]
 
@@ -188,7 +188,7 @@ class ControlCard(JSComponent):
     @property
     def widgets(self):
         """Control key -> the Panel widget that holds its value (a lazily made one is made when looked up)."""
-        return LazyWidgets(controls=self._controls)
+        return LazyWidgets({k: c if isinstance(c, LazyControl) else c.widget for k, c in self._controls.items()})
 
     @property
     def held_widgets(self):

@@ -38,7 +38,7 @@ __all__ = ["SLIDERS", "KmhSlider", "slider", "choice", "duration_input", "INERTI
            "number_check", "index_check", "option_check", "slider_checks", "label_name_unit", "sliders_of",
            "declaration", "sidebar_cards", "duration_check", "DURATION_ORDER",
            "bounded_number_check", "range_check", "upload_check", "press_check", "widget_checks", "UNCHECKED_WIDGETS",
-           "control_name", "ParameterControl", "LazyWidgets"]
+           "control_name", "LazyControl", "ParameterControl", "ButtonControl", "LazyWidgets"]
 
 log = logging.getLogger(__name__)
 
@@ -440,31 +440,16 @@ def duration_input(owner, name, step=None):
     return pn.widgets.FloatInput.from_param(owner.param[name], step=step, css_classes=[f"rv-w-{name}"], width=130)
 
 
-class ParameterControl:
-    """A sidebar control of parameter ``name`` of ``owner`` whose Panel widget is made on first use.
+class LazyControl:
+    """A control of a page element that draws it itself (a :class:`~dashboards.control_card.ControlCard`),
+    whose Panel widget (``make()``: the widget, guarded) is made on first use: when the first value arrives
+    or a script asks for it. A served session whose controls are never touched makes none of these widgets
+    (about twenty Panel objects)."""
 
-    A :class:`~dashboards.control_card.ControlCard` draws the control from the declaration (:meth:`describe`,
-    :meth:`page_value`, :meth:`watch`: the parameter itself); the widget that takes a page's value through its
-    checks (``make()``: the widget, guarded) is made when the first value arrives or a script asks for it. A
-    served session whose sidebar is never touched makes none of these widgets (about twenty Panel objects).
+    kind = ""
 
-    Parameters
-    ----------
-    owner : param.Parameterized
-        The Coach, the Scenario or the dashboard (for a dashboard setting such as ``log_x``).
-    name : str
-        The parameter's name, the control's key.
-    kind : str
-        "slider", "number", "choice" or "check" (see :func:`dashboards.control_card.control_item`).
-    make : callable
-        ``make()`` -> the guarded Panel widget linked to the parameter (:func:`slider`, :func:`choice`, ...).
-    options : dict, optional
-        A choice's button labels -> values (default: the parameter's objects).
-    """
-
-    def __init__(self, owner, name, kind, make, *, options=None):
-        self.owner, self.name, self.kind = owner, name, kind
-        self._make, self._options = make, options
+    def __init__(self, make):
+        self._make = make
         self._widget = None
         self._callbacks = []
 
@@ -478,14 +463,63 @@ class ParameterControl:
         """The Panel widget that holds the value (made, and guarded, on first use)."""
         if self._widget is None:
             self._widget = widget = self._make()
-            # from now on the widget's value is what the page shows (a typed 30 km/h stays 30, not 30.000000000000004
-            # back from m/s), and it follows the parameter after the card's own watcher of the parameter has run
-            widget.param.watch(self._changed, "value")
+            if "value" in widget.param:
+                # from now on the widget's value is what the page shows (a typed 30 km/h stays 30, not
+                # 30.000000000000004 back from m/s), and it follows the parameter after the card's own
+                # watcher of the parameter has run
+                widget.param.watch(self._changed, "value")
         return self._widget
 
     def _changed(self, event=None):
         for callback in self._callbacks:
             callback()
+
+    def watch(self, callback):
+        """Call ``callback()`` when the value may have changed."""
+        self._callbacks.append(callback)
+
+
+class ButtonControl(LazyControl):
+    """A button drawn by a control card (``label``), its Panel Button (``make()``, guarded) made on first press."""
+
+    kind = "button"
+
+    def __init__(self, label, make):
+        super().__init__(make)
+        self.label = label
+
+    def describe(self):
+        return dict(label=self.label)
+
+    def page_value(self):
+        return None
+
+
+class ParameterControl(LazyControl):
+    """A control of parameter ``name`` of ``owner``, drawn from its declaration; its Panel widget made on first use.
+
+    A :class:`~dashboards.control_card.ControlCard` draws the control from the declaration (:meth:`describe`,
+    :meth:`page_value`, :meth:`watch`: the parameter itself); the widget that takes a page's value through its
+    checks is made by ``make()`` when the first value arrives or a script asks for it (:class:`LazyControl`).
+
+    Parameters
+    ----------
+    owner : param.Parameterized
+        The Coach, the Scenario or the dashboard (for a dashboard setting such as ``log_x`` or ``preset``).
+    name : str
+        The parameter's name, the control's key.
+    kind : str
+        "slider", "number", "choice", "select" or "check" (see :func:`dashboards.control_card.control_item`).
+    make : callable
+        ``make()`` -> the guarded Panel widget linked to the parameter (:func:`slider`, :func:`choice`, ...).
+    options : dict, optional
+        A choice's button labels -> values (default: the parameter's objects).
+    """
+
+    def __init__(self, owner, name, kind, make, *, options=None):
+        super().__init__(make)
+        self.owner, self.name, self.kind = owner, name, kind
+        self._options = options
 
     def _spec(self):
         return next((p for p in getattr(type(self.owner), "declarations", ()) if p.name == self.name), None)
@@ -505,7 +539,7 @@ class ParameterControl:
             return dict(label=p.label, start=lo, end=hi, step=spec.step, format=spec.number_format)
         if self.kind == "number":
             return dict(label=p.label, step=spec.step)
-        if self.kind == "choice":
+        if self.kind in ("choice", "select"):
             labels = list(self._options) if self._options else [str(o) for o in p.objects]
             return dict(label=p.label, labels=labels)
         return dict(label=p.label)
@@ -514,7 +548,8 @@ class ParameterControl:
         """The value as the page shows it (the widget's Bokeh property: a slider's number in its display unit,
         a choice's option index, a checkbox's state); once the widget is made, the widget's own."""
         if self._widget is not None:
-            prop = {"slider": "value", "number": "value", "choice": "active", "check": "active"}[self.kind]
+            prop = {"slider": "value", "number": "value", "select": "value", "choice": "active",
+                    "check": "active"}[self.kind]
             return compat.widget_properties(self._widget, {"value": self._widget.value}).get(prop)
         value = getattr(self.owner, self.name)
         if self.kind == "slider":
@@ -525,24 +560,27 @@ class ParameterControl:
             return values.index(value) if value in values else None
         if self.kind == "check":
             return bool(value)
+        if self.kind == "select":
+            return str(value)
         return value
 
     def watch(self, callback):
         """Call ``callback()`` when the value may have changed (the parameter's watcher, and the widget's once made)."""
         if not self._callbacks:
             self.owner.param.watch(self._changed, self.name)
-        self._callbacks.append(callback)
+        super().watch(callback)
 
 
 class LazyWidgets(MutableMapping):
-    """The dashboard's widgets by key: those of :class:`ParameterControl` entries are made when first looked up
-    (``widgets["mass"]``), the others are held as they are. Iteration, ``in`` and ``len`` see every key;
-    :meth:`made` lists the widgets that exist."""
+    """The dashboard's widgets by key, in order: ``entries`` maps each key to a widget or to a
+    :class:`LazyControl`, whose widget is made when first looked up (``widgets["mass"]``). Iteration, ``in``
+    and ``len`` see every key; :meth:`made` gives the widgets that exist, :meth:`holder` what holds a value."""
 
-    def __init__(self, widgets=(), controls=None):
-        self._held = dict(widgets)
-        self.controls = {k: c for k, c in dict(controls or {}).items() if k not in self._held}
-        self._order = [*self._held, *self.controls]
+    def __init__(self, entries=()):
+        entries = dict(entries)
+        self.controls = {k: v for k, v in entries.items() if isinstance(v, LazyControl)}
+        self._held = {k: v for k, v in entries.items() if k not in self.controls}
+        self._order = list(entries)
 
     def __getitem__(self, key):
         if key not in self._held:
@@ -571,7 +609,7 @@ class LazyWidgets(MutableMapping):
         return key in self._held or key in self.controls
 
     def holder(self, key):
-        """What holds the value of ``key`` without making its widget: its :class:`ParameterControl`, else the widget."""
+        """What holds the value of ``key`` without making its widget: its :class:`LazyControl`, else the widget."""
         return self.controls[key] if key in self.controls else self._held[key]
 
     def made(self):

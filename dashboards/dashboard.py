@@ -140,9 +140,8 @@ class RolloverDashboard(pn.viewable.Viewer):
         self.speed_table = SpeedTableView(scenario=s)
         self.paper_view = PaperCheckView(scenario=s)
         self.equations = EquationsView()
-        self.vehicle = VehicleCard(pn.widgets.Select.from_param(self.param.preset, css_classes=["rv-w-preset"],
-                                                                sizing_mode="stretch_width"),
-                                   self.reset, self.load_vehicle_file, origin=self.preset, scenario=s)
+        self.vehicle = VehicleCard(self._preset_control(), self.reset, self.load_vehicle_file, origin=self.preset,
+                                   guard=lambda widget, checks: self.input_guard.add(widget, checks), scenario=s)
         self.control_notes = ControlNotes(scenario=s, more={"vehicle_notes": self.vehicle.notes_text})
         self.compare_view = CompareView(self.vehicle.uploaded, scenario=s, **fig)
         if not sch.lazy:
@@ -160,6 +159,15 @@ class RolloverDashboard(pn.viewable.Viewer):
             for key in keys:
                 sch.add(by_key[key], tab, deferred=key in DEFERRED_VIEWS)
         sch.always += [self.validity, self.speed_table, self.control_notes]
+
+    def _preset_control(self):
+        """The preset choice, drawn by the Vehicle card; its Select widget (guarded) made on first use."""
+        def make():
+            widget = pn.widgets.Select.from_param(self.param.preset, css_classes=["rv-w-preset"],
+                                                  sizing_mode="stretch_width")
+            return self.input_guard.add(widget, {"value": C.option_check(self.param.preset.label,
+                                                                          lambda: widget.labels)})
+        return C.ParameterControl(self, "preset", "select", make)
 
     def _build_controls(self):
         """The controls from the parameter declarations, each guarded (:class:`dashboards.controls.InputGuard`)."""
@@ -196,10 +204,9 @@ class RolloverDashboard(pn.viewable.Viewer):
             widget = pn.widgets.Checkbox.from_param(self.param.log_x, css_classes=["rv-w-log_x"])
             return guard.add(widget, C.widget_checks(widget))
         lazy["log_x"] = C.ParameterControl(self, "log_x", "check", make_log_x)
-        w = self.widgets = C.LazyWidgets({"preset": v.preset, "reset": v.reset, "vehicle_download": v.download,
-                                          "vehicle_upload": v.upload, "compare": self.compare_view.choice}, lazy)
-        guard.add(v.preset, {"value": C.option_check(self.param.preset.label, lambda: v.preset.labels)})
-        guard.add(v.reset, {"clicks": C.press_check(v.reset.label)})
+        w = self.widgets = C.LazyWidgets({"preset": v.preset_control, "reset": v.reset_control,
+                                          "vehicle_download": v.download, "vehicle_upload": v.upload,
+                                          "compare": self.compare_view.choice, **lazy})
         choice = self.compare_view.choice
         guard.add(choice, {"value": C.choices_check("Vehicles to compare", lambda: choice.options, CV.MAX_VEHICLES)})
         motion = next((f for f in self.families.values() if f.family.key == "motion"), None)

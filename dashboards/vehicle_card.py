@@ -16,12 +16,16 @@ import param
 from rollover import Scenario, presets
 from rollover.notes import assumption_note
 
+from . import controls as C
 from . import vehicle_io as VIO
 from .accessibility import FILE_INPUT_CSS
 from .dashboard_common import LazyMessage
 from .tables import html_text, vehicle_notes_html
 
-__all__ = ["VehicleCard"]
+__all__ = ["VehicleCard", "RESET_LABEL"]
+
+#: The reset button's label.
+RESET_LABEL = "Reset to paper coach (Table 1)"
 
 
 class VehicleCard(pn.viewable.Viewer):
@@ -29,26 +33,34 @@ class VehicleCard(pn.viewable.Viewer):
 
     Parameters
     ----------
-    preset_widget : panel widget
-        The preset choice (the dashboard's ``preset`` parameter).
+    preset_control : dashboards.controls.LazyControl or panel widget
+        The preset choice (the dashboard's ``preset`` parameter), drawn by the control card.
     on_reset : callable
         Called by the reset button.
     on_file : callable
         ``on_file(data, filename)`` applies an uploaded vehicle file.
+    guard : callable, optional
+        ``guard(widget, checks)`` guards the reset button when it is made (its first press):
+        :meth:`dashboards.controls.InputGuard.add`.
     """
 
     scenario = param.ClassSelector(class_=Scenario, doc="The scenario whose coach is the vehicle.")
 
-    def __init__(self, preset_widget, on_reset, on_file, origin=presets.PAPER_PRESET, **params):
+    def __init__(self, preset_control, on_reset, on_file, origin=presets.PAPER_PRESET, guard=None, **params):
         super().__init__(**params)
         self.uploaded = {}  # compare label -> (coach, metadata) of each uploaded vehicle file
         self.origin = origin  # preset name, or the uploaded file's label
         self.notes = presets.notes(origin)
         self.sources = presets.get_preset(origin).sources
-        self.preset = preset_widget
-        self.reset = pn.widgets.Button(label="Reset to paper coach (Table 1)", color="default",
-                                       css_classes=["rv-w-reset"], sizing_mode="stretch_width")
-        self.reset.on_click(on_reset)
+        self.preset_control = preset_control
+
+        def make_reset():
+            button = pn.widgets.Button(label=RESET_LABEL, color="default", css_classes=["rv-w-reset"],
+                                       sizing_mode="stretch_width")
+            button.on_click(on_reset)
+            return button if guard is None else guard(button, {"clicks": C.press_check(RESET_LABEL)})
+        #: The reset button, drawn by the control card; its Panel Button made on first press (or look-up).
+        self.reset_control = C.ButtonControl(RESET_LABEL, make_reset)
         self.download = pn.widgets.FileDownload(
             callback=self.vehicle_file, filename="vehicle.json", label="Download vehicle", embed=False,
             color="default", css_classes=["rv-w-vehicle_download"], width=140)
@@ -59,6 +71,17 @@ class VehicleCard(pn.viewable.Viewer):
         self.upload.param.watch(self._on_upload, "value")
         self.message_slot = LazyMessage(lambda: pn.pane.Alert("", alert_type="danger", visible=False,
                                                           sizing_mode="stretch_width", css_classes=["rv-vehicle-message"]))
+
+    @property
+    def preset(self):
+        """The preset's Select widget (made on first use)."""
+        control = self.preset_control
+        return control.widget if isinstance(control, C.LazyControl) else control
+
+    @property
+    def reset(self):
+        """The reset Button (made on first use)."""
+        return self.reset_control.widget
 
     def set_origin(self, origin, notes, sources=None):
         """Where the current vehicle came from: a preset name or a file label, its notes and sources."""

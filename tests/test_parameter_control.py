@@ -15,9 +15,16 @@ def _sidebar_controls(dash):
     return {k: c for k, c in dash.widgets.controls.items()}
 
 
+def _close(a, b):
+    if isinstance(a, float) or isinstance(b, float):
+        return a == pytest.approx(b, rel=1e-12)
+    return a == b and type(a) is type(b)
+
+
 def test_every_sidebar_control_is_drawn_from_its_declaration_as_its_widget_would_draw_it(dash):
     controls = _sidebar_controls(dash)
-    assert set(C.SLIDERS) | {"inertia_source", "variant", "duration_min", "duration_max", "log_x"} <= set(controls)
+    assert set(C.SLIDERS) | {"inertia_source", "variant", "duration_min", "duration_max", "log_x", "preset",
+                             "reset"} <= set(controls)
     for key, control in controls.items():
         card = dash.control_cards[key]
         drawn = next(i for i in card.items if i["key"] == key)
@@ -28,7 +35,7 @@ def test_every_sidebar_control_is_drawn_from_its_declaration_as_its_widget_would
         assert control_item(key, control.kind, _WidgetControl(control.kind, widget), step, drawn["note"]) == before
         assert {k: v for k, v in drawn.items() if k != "group"} == before
         shown = _WidgetControl(control.kind, widget).page_value()
-        assert lazy_value == pytest.approx(shown, rel=1e-12), key
+        assert _close(lazy_value, shown), key
 
 
 def _model_values(control):
@@ -37,7 +44,7 @@ def _model_values(control):
     if control.kind == "slider":
         lo, hi = p.get_soft_bounds()
         return [lo, 0.37 * lo + 0.63 * hi, hi]
-    if control.kind == "choice":
+    if control.kind in ("choice", "select"):
         return list(p.objects)
     if control.kind == "check":
         return [False, True, False]
@@ -50,6 +57,8 @@ def test_a_control_shows_the_same_value_before_and_after_its_widget_is_made():
 
     lazy, made = create_dashboard(), create_dashboard()
     for key, control in lazy.widgets.controls.items():
+        if isinstance(control, C.ButtonControl):
+            continue
         made.widgets[key]  # this one's widget exists, the other's not
         for value in _model_values(control):
             if key == "duration_max":
@@ -58,8 +67,8 @@ def test_a_control_shows_the_same_value_before_and_after_its_widget_is_made():
                 setattr(d.widgets.controls[key].owner, key, value)
             assert not control.made
             shown, held = (d.control_cards[key].values[key] for d in (lazy, made))
-            assert shown == pytest.approx(held, rel=1e-12), (key, value)
-            assert held == pytest.approx(_WidgetControl(control.kind, made.widgets[key]).page_value(), rel=1e-12)
+            assert _close(shown, held), (key, value)
+            assert _close(held, _WidgetControl(control.kind, made.widgets[key]).page_value())
 
 
 def test_a_served_session_makes_no_sidebar_widget_until_a_value_arrives(monkeypatch):
@@ -100,24 +109,25 @@ def test_a_script_that_looks_a_widget_up_moves_the_model_and_the_card_follows(da
 def test_lazy_widgets_behave_as_a_mapping():
     made = []
 
-    class Control:
-        def __init__(self, key):
-            self.key, self.made = key, False
+    def control(key):
+        return C.ButtonControl(key, lambda: made.append(key) or _Widget(key))
 
-        @property
-        def widget(self):
-            if not self.made:
-                made.append(self.key)
-                self.made = True
-            return f"widget {self.key}"
-
-    w = C.LazyWidgets({"a": "held a"}, {"b": Control("b"), "a": Control("a-shadowed")})
+    w = C.LazyWidgets({"a": "held a", "b": control("b")})
     assert list(w) == ["a", "b"] and len(w) == 2 and "b" in w and made == []
     assert w.holder("b") is w.controls["b"] and w.made() == {"a": "held a"}
-    assert w["b"] == "widget b" and made == ["b"] and w.made() == {"a": "held a", "b": "widget b"}
+    assert w["b"].key == "b" and w["b"] is w["b"] and made == ["b"] and list(w.made()) == ["a", "b"]
     w["c"] = "held c"
     assert list(w) == ["a", "b", "c"] and w.get("zzz") is None
     del w["b"]
     assert list(w) == ["a", "c"]
     with pytest.raises(KeyError):
         w["zzz"]
+
+
+class _Widget:
+    """A stand-in for a Panel widget: a parameter list without "value"."""
+
+    param = ()
+
+    def __init__(self, key):
+        self.key = key
