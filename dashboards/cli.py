@@ -17,6 +17,8 @@ Panel and Bokeh are imported only when ``report`` or ``serve`` runs.
 from __future__ import annotations
 
 import dataclasses
+import os
+import stat
 import sys
 import time
 
@@ -40,6 +42,17 @@ def _report_options(parser):
                         help="add a Compare section of 2-4 vehicles (preset names or vehicle files)")
 
 
+def _missing_folder(path):
+    """Why the folder of output ``path`` cannot take a file ("No such file or directory", "Not a directory"),
+    or "" where it is a folder."""
+    folder = os.path.dirname(os.path.abspath(path))
+    try:
+        mode = os.stat(folder).st_mode
+    except OSError as exc:
+        return f"{exc.strerror} ({folder!r})"
+    return "" if stat.S_ISDIR(mode) else f"Not a directory ({folder!r})"
+
+
 def _cmd_report(args, out):
     scenario = scenario_from_args(args)
     compare = None
@@ -58,10 +71,13 @@ def _cmd_report(args, out):
         try:
             check_output(args.output, inputs=(getattr(args, "vehicle", None), *(args.compare or ())),
                          what="-o/--output")
-        except FileExistsError as exc:
+        except OSError as exc:  # a device or FIFO there, or a file where a folder should be
             raise CliError(f"-o/--output: cannot write {args.output!r}: {exc.strerror}") from None
         except ValueError as exc:
             raise CliError(str(exc)) from None
+        folder = _missing_folder(args.output)  # before the report is built (seconds), not after
+        if folder:
+            raise CliError(f"-o/--output: cannot write {args.output!r}: {folder}")
     from .report import report_html, write_report  # imports Bokeh only now
 
     start = time.perf_counter()

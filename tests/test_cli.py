@@ -323,6 +323,21 @@ def test_report_unwritable_path_is_a_one_line_error(tmp_path, capsys):
     assert status == 2 and err.count("\n") == 1 and "--output" in err
 
 
+@pytest.mark.parametrize("where", ["missing-dir/r.html", "a-file/r.html"])
+def test_report_into_a_folder_that_is_not_one_fails_before_the_report_is_built(tmp_path, capsys, monkeypatch, where):
+    import dashboards.report as R
+
+    (tmp_path / "a-file").write_text("x", encoding="utf-8")
+    built = []
+    monkeypatch.setattr(R, "write_report", lambda *a, **k: built.append(a))
+    monkeypatch.setattr(R, "report_html", lambda *a, **k: built.append(a))
+    status = main(["report", "-o", str(tmp_path / where)])
+    err = capsys.readouterr().err
+    assert status == 2 and built == [] and err.count("\n") == 1
+    reason = "No such file or directory" if where.startswith("missing") else "Not a directory"
+    assert "-o/--output" in err and reason in err and where.split("/")[0] in err
+
+
 # ---- serve ------------------------------------------------------------------------------------------
 def test_serve_starts_the_dashboard():
     from dashboards.testing import free_port, stop_server, wait_until_serving
