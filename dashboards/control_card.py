@@ -84,7 +84,8 @@ def _decimals(number_format):
 
 
 def _described(kind, widget):
-    """What :func:`control_item` reads of a Panel widget (as :meth:`ParameterControl.describe` gives it)."""
+    """What :func:`control_item` reads of a Panel widget (as :meth:`~dashboards.controls.ParameterControl.describe`
+    gives it)."""
     if kind == "button":
         return dict(label=widget.label)
     out = dict(label=widget.name)
@@ -98,7 +99,7 @@ def _described(kind, widget):
 
 
 class _WidgetControl:
-    """A control whose Panel widget exists already (the interface of :class:`dashboards.controls.ParameterControl`)."""
+    """A control whose Panel widget exists already (the interface of :class:`dashboards.controls.LazyControl`)."""
 
     made = True
 
@@ -120,10 +121,10 @@ class _WidgetControl:
 def control_item(key, kind, control, key_step=None, note=None):
     """What the page needs to draw control ``key`` of ``kind`` ("slider", "number", "range", "choice", "select",
     "check" or "button"), whose value ``control`` holds: a Panel widget (in its display unit) or a
-    :class:`~dashboards.controls.ParameterControl` (its widget made on first use); ``note``: the key of its
+    :class:`~dashboards.controls.LazyControl` (its widget made on first use); ``note``: the key of its
     note. Two kinds hold no value (``control`` None): "note" (a note on its own) and "extra" (the card's
     ``extra`` page element, e.g. file buttons)."""
-    if control is not None and not hasattr(control, "describe"):
+    if control is not None and not isinstance(control, (LazyControl, _WidgetControl)):
         control = _WidgetControl(kind, control)
     d = {} if control is None else control.describe()
     label = d.get("label") or key
@@ -143,14 +144,14 @@ def control_item(key, kind, control, key_step=None, note=None):
 
 class ControlCard(JSComponent):
     """Cards of controls drawn by the browser's native inputs, their values held by Panel widgets or by the
-    model's parameters (:class:`~dashboards.controls.ParameterControl`, the widget made on first use).
+    model's parameters (a :class:`~dashboards.controls.LazyControl`, its widget made on first use).
 
     Parameters
     ----------
     title : str
         The card's title (one card).
     controls : list of tuple
-        ``(key, kind, widget or ParameterControl, key_step, note)`` per control, in page order (see :func:`control_item`).
+        ``(key, kind, widget or LazyControl, key_step, note)`` per control, in page order (see :func:`control_item`).
     groups : list of (str, list of tuple), optional
         Several cards in one page element instead: ``(title, controls)`` per card, in page order
         (one element, one Bokeh model, for all the sidebar's cards).
@@ -174,8 +175,8 @@ class ControlCard(JSComponent):
         params.setdefault("margin", 0)
         groups = [(title, controls)] if groups is None else list(groups)
         every = [control for _, controls in groups for control in controls]
-        #: Control key -> what holds its value (a widget's adapter or a ParameterControl).
-        self._controls = {key: (held if hasattr(held, "describe") else _WidgetControl(kind, held))
+        #: Control key -> what holds its value (a LazyControl, or the adapter of a widget).
+        self._controls = {key: (held if isinstance(held, LazyControl) else _WidgetControl(kind, held))
                           for key, kind, held, *_ in every if held is not None}
         self._kinds = {key: kind for key, kind, *_ in every}
         items = [dict(control_item(key, kind, self._controls.get(key), *rest), group=i)
