@@ -176,6 +176,24 @@ def dash(request):
     return d
 
 
+@pytest.fixture
+def served_first_document(monkeypatch):
+    """``(dashboard, document)`` as a new server session builds them: the first tab only, the rest made on
+    first view (``dashboards.scheduler.in_server`` true for the test)."""
+    from bokeh.document import Document
+    from panel.io.state import set_curdoc
+
+    import dashboards.dashboard as D
+    import dashboards.scheduler as S
+
+    monkeypatch.setattr(S, "in_server", lambda: True)
+    doc = Document()
+    with set_curdoc(doc):
+        d = D.RolloverDashboard()
+        doc.add_root(d.__panel__().get_root(doc))
+    return d, doc
+
+
 # ---- reports built once for the tests that only read them (each build takes seconds) ---------------
 @contextmanager
 def _once_per_run(tmp_path_factory, name):

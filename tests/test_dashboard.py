@@ -445,27 +445,12 @@ def test_zero_moment_line_follows_the_impact_height():
 
 
 # ---- a server session builds its first tab only -----------------------------------------------------
-def _served_first_document(monkeypatch):
-    from bokeh.document import Document
-    from panel.io.state import set_curdoc
-
-    import dashboards.dashboard as D
-    import dashboards.scheduler as S
-
-    monkeypatch.setattr(S, "in_server", lambda: True)
-    doc = Document()
-    with set_curdoc(doc):
-        d = D.RolloverDashboard()
-        doc.add_root(d.__panel__().get_root(doc))
-    return d, doc
-
-
-def test_server_session_builds_the_first_tab_and_the_rest_on_first_view(monkeypatch):
+def test_server_session_builds_the_first_tab_and_the_rest_on_first_view(served_first_document):
     from panel.io.state import set_curdoc
 
     import dashboards.dashboard as D
 
-    d, doc = _served_first_document(monkeypatch)
+    d, doc = served_first_document
     with set_curdoc(doc):
         assert set(d.figures) == set(D.TAB_VIEWS[0])  # only the first tab's families
         assert d.compare_figure is None and not any("katex" in type(m).__name__.lower() for m in doc.models)
@@ -482,7 +467,7 @@ def test_server_session_builds_the_first_tab_and_the_rest_on_first_view(monkeypa
         assert any(type(m).__name__ == "KaTeX" for m in doc.models)
 
 
-def test_served_first_document_stays_small(monkeypatch):
+def test_served_first_document_stays_small(served_first_document):
     """A session's server CPU and the page's first load grow with the number of Bokeh
     models in its first document. Before: 381 models, 150 of them a legend figure of 12 proxy renderers
     (each proxy a renderer, three glyphs, a source with its selection, a view, a CustomJS) and 24 more
@@ -501,7 +486,7 @@ def test_served_first_document_stays_small(monkeypatch):
     a card of the same element (its Card, Select, button and note panes gone): 104."""
     from bokeh.models import CheckboxGroup, GlyphRenderer, Plot
 
-    d, doc = _served_first_document(monkeypatch)
+    d, doc = served_first_document
     assert len(doc.models) <= 104
     plots = [m for m in doc.models if isinstance(m, Plot)]
     assert [p.name for p in plots] == ["obstacle_vy0"]  # no legend figure beside the plot, the coach drawn in SVG
@@ -520,10 +505,10 @@ def test_served_first_document_stays_small(monkeypatch):
     assert legend.active == list(range(len(legend.labels)))
 
 
-def test_messages_and_engine_results_are_built_when_first_shown(monkeypatch):
+def test_messages_and_engine_results_are_built_when_first_shown(served_first_document):
     """The served first document carries no hidden message pane and no empty engine
     result; each one joins the page, in its place, when it first has something to show."""
-    d, doc = _served_first_document(monkeypatch)
+    d, doc = served_first_document
 
     def classes():
         return {c for m in doc.models for c in (getattr(m, "css_classes", None) or [])}
@@ -553,12 +538,12 @@ def test_messages_and_engine_results_are_built_when_first_shown(monkeypatch):
     assert files.objects[1] is d.vehicle.message and "rv-vehicle-message" in classes()
 
 
-def test_served_first_document_passes_bokehs_integrity_check(monkeypatch):
+def test_served_first_document_passes_bokehs_integrity_check(served_first_document):
     """The server skips Bokeh's per-session document validation (dashboards.serving.skip_developer_checks);
     this is where it is done instead."""
     from bokeh.core.validation.check import check_integrity
 
-    _, doc = _served_first_document(monkeypatch)
+    _, doc = served_first_document
     issues = check_integrity(doc.models)
     assert not issues.error and not issues.warning, issues
 

@@ -71,18 +71,11 @@ def test_a_control_shows_the_same_value_before_and_after_its_widget_is_made():
             assert _close(held, _WidgetControl(control.kind, made.widgets[key]).page_value())
 
 
-def test_a_served_session_makes_no_sidebar_widget_until_a_value_arrives(monkeypatch):
-    from bokeh.document import Document
+def test_a_served_session_makes_no_sidebar_widget_until_a_value_arrives(served_first_document):
     from panel.io.state import set_curdoc
 
-    import dashboards.dashboard as D
-    import dashboards.scheduler as S
-
-    monkeypatch.setattr(S, "in_server", lambda: True)
-    doc = Document()
+    d, doc = served_first_document
     with set_curdoc(doc):
-        d = D.RolloverDashboard()
-        doc.add_root(d.__panel__().get_root(doc))
         lazy = d.widgets.controls
         assert lazy and not any(c.made for c in lazy.values())
         assert not set(d.widgets.made()) & set(lazy)
