@@ -10,7 +10,7 @@ sidebar was most of a session's models and most of its build time).
 The values live in the model's parameters. Each control has a Panel widget (``controls.slider``,
 ``controls.choice``, ``controls.duration_input``, a Checkbox) linked to its parameter and guarded by the
 :class:`~dashboards.controls.InputGuard`; it is not placed on the page (a notebook cell may show it). A
-sidebar control's widget is made on first use (:class:`~dashboards.controls.ParameterControl`: the card is
+sidebar control's widget is made on first use (:class:`~dashboards.lazy_controls.ParameterControl`: the card is
 drawn from the parameter's declaration). What the page sends (a message ``{key, value}``) goes through that
 widget's client path (:func:`dashboards.panel_compat.client_change`), so the guard's checks and messages are
 the same; the card then shows the value held, which snaps a refused value back.
@@ -26,7 +26,8 @@ from panel.custom import Child, JSComponent
 from rollover.resources import read_asset_text
 
 from . import panel_compat as compat
-from .controls import LazyControl, LazyWidgets, label_name_unit
+from .controls import label_name_unit
+from .lazy_controls import LazyControl, LazyWidgets
 
 __all__ = ["ControlCard", "CONTROL_CARD_JS", "CONTROL_CARD_CSS", "control_item"]
 
@@ -84,7 +85,7 @@ def _decimals(number_format):
 
 
 def _described(kind, widget):
-    """What :func:`control_item` reads of a Panel widget (as :meth:`~dashboards.controls.ParameterControl.describe`
+    """What :func:`control_item` reads of a Panel widget (as :meth:`~dashboards.lazy_controls.ParameterControl.describe`
     gives it)."""
     if kind == "button":
         return dict(label=widget.label)
@@ -99,7 +100,7 @@ def _described(kind, widget):
 
 
 class _WidgetControl:
-    """A control whose Panel widget exists already (the interface of :class:`dashboards.controls.LazyControl`)."""
+    """A control whose Panel widget exists already (the interface of :class:`dashboards.lazy_controls.LazyControl`)."""
 
     made = True
 
@@ -121,7 +122,7 @@ class _WidgetControl:
 def control_item(key, kind, control, key_step=None, note=None):
     """What the page needs to draw control ``key`` of ``kind`` ("slider", "number", "range", "choice", "select",
     "check" or "button"), whose value ``control`` holds: a Panel widget (in its display unit) or a
-    :class:`~dashboards.controls.LazyControl` (its widget made on first use); ``note``: the key of its
+    :class:`~dashboards.lazy_controls.LazyControl` (its widget made on first use); ``note``: the key of its
     note. Two kinds hold no value (``control`` None): "note" (a note on its own) and "extra" (the card's
     ``extra`` page element, e.g. file buttons)."""
     if control is not None and not isinstance(control, (LazyControl, _WidgetControl)):
@@ -144,7 +145,7 @@ def control_item(key, kind, control, key_step=None, note=None):
 
 class ControlCard(JSComponent):
     """Cards of controls drawn by the browser's native inputs, their values held by Panel widgets or by the
-    model's parameters (a :class:`~dashboards.controls.LazyControl`, its widget made on first use).
+    model's parameters (a :class:`~dashboards.lazy_controls.LazyControl`, its widget made on first use).
 
     Parameters
     ----------

@@ -53,6 +53,7 @@ from . import compare_view as CV
 from . import controls as C
 from . import downloads as DL
 from . import families as FAM
+from . import lazy_controls as LC
 from . import page_layout as L
 from .accessibility import ALERT_CSS, NARROW_CSS, install_page, notebook_script
 from .background import background_download
@@ -91,7 +92,7 @@ class RolloverDashboard(pn.viewable.Viewer):
 
     Attributes
     ----------
-    widgets : dashboards.controls.LazyWidgets
+    widgets : dashboards.lazy_controls.LazyWidgets
         Every control by key (the keys of :data:`dashboards.controls.SLIDERS`, plus "preset", "reset",
         "inertia_source", "variant", "duration_min", "duration_max", "log_x", "player", "compare",
         "vehicle_download", "vehicle_upload", "csv_<figure key>"). A sidebar control's widget is made
@@ -167,7 +168,7 @@ class RolloverDashboard(pn.viewable.Viewer):
                                                   sizing_mode="stretch_width")
             return self.input_guard.add(widget, {"value": C.option_check(self.param.preset.label,
                                                                           lambda: widget.labels)})
-        return C.ParameterControl(self, "preset", "select", make)
+        return LC.ParameterControl(self, "preset", "select", make)
 
     def _build_controls(self):
         """The controls from the parameter declarations, each guarded (:class:`dashboards.controls.InputGuard`)."""
@@ -179,10 +180,10 @@ class RolloverDashboard(pn.viewable.Viewer):
 
         self._input_message, self._url_check = warning("rv-input-message"), warning("rv-url-check")
         self.input_guard = guard = C.InputGuard(self._show_input_message)
-        lazy = {}  # the sidebar's controls: each widget made, and guarded, on first use (C.ParameterControl)
+        lazy = {}  # the sidebar's controls: each widget made, and guarded, on first use (LC.ParameterControl)
         for key, (owner, *_) in C.SLIDERS.items():
             o = c if owner == "coach" else s
-            lazy[key] = C.ParameterControl(o, key, "slider", lambda _k=key, _o=o: guard.add(
+            lazy[key] = LC.ParameterControl(o, key, "slider", lambda _k=key, _o=o: guard.add(
                 C.slider(_k, _o), C.slider_checks(_k, _o)))
         for spec in PARAMETERS:
             o = c if spec.owner == "coach" else s
@@ -193,18 +194,18 @@ class RolloverDashboard(pn.viewable.Viewer):
                     widget = C.choice(_o, _name, _options)
                     return guard.add(widget, {"active": C.index_check(widget.name or _name,
                                                                       lambda: len(widget.options))})
-                lazy[spec.name] = C.ParameterControl(o, spec.name, "choice", make_choice, options=options)
+                lazy[spec.name] = LC.ParameterControl(o, spec.name, "choice", make_choice, options=options)
             elif spec.control == "number":
                 def make_number(_o=o, _name=spec.name):
                     check = C.duration_check(_o, _name)
                     return guard.add(C.duration_input(_o, _name), {"value": check, "value_throttled": check})
-                lazy[spec.name] = C.ParameterControl(o, spec.name, "number", make_number)
+                lazy[spec.name] = LC.ParameterControl(o, spec.name, "number", make_number)
 
         def make_log_x():
             widget = pn.widgets.Checkbox.from_param(self.param.log_x, css_classes=["rv-w-log_x"])
             return guard.add(widget, C.widget_checks(widget))
-        lazy["log_x"] = C.ParameterControl(self, "log_x", "check", make_log_x)
-        w = self.widgets = C.LazyWidgets({"preset": v.preset_control, "reset": v.reset_control,
+        lazy["log_x"] = LC.ParameterControl(self, "log_x", "check", make_log_x)
+        w = self.widgets = LC.LazyWidgets({"preset": v.preset_control, "reset": v.reset_control,
                                           "vehicle_download": v.download, "vehicle_upload": v.upload,
                                           "compare": self.compare_view.choice, **lazy})
         choice = self.compare_view.choice

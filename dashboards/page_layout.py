@@ -10,6 +10,7 @@ from . import controls as C
 from .accessibility import LAYOUT_CSS, WRAP_CSS
 from .dashboard_common import CONTROL_NOTES, CSS, LazyMessage
 from .control_card import ControlCard
+from .lazy_controls import LazyWidgets
 from .glossary_view import AboutView
 
 __all__ = ["placed_when_shown", "control_cards", "sidebar", "header", "first_screen", "page"]
@@ -54,12 +55,12 @@ def placed_when_shown(container, after, *panes):
 
 def control_cards(widgets, vehicle=None):
     """The sidebar's cards of controls drawn from what holds the values, ``widgets`` (a
-    :class:`~dashboards.controls.LazyWidgets`: a sidebar control's widget is not made here; or a dict of widgets): the
+    :class:`~dashboards.lazy_controls.LazyWidgets`: a sidebar control's widget is not made here; or a dict of widgets): the
     Vehicle card (the preset, its note, reset, the file buttons of ``vehicle``, a
     :class:`~dashboards.vehicle_card.VehicleCard`, and its notes), then a card per group of
     :func:`dashboards.controls.sidebar_cards` (each slider with its typed value and its note, each choice with
     its note): a list of one :class:`~dashboards.control_card.ControlCard` that draws them all (one page element)."""
-    held = widgets.holder if isinstance(widgets, C.LazyWidgets) else widgets.__getitem__
+    held = widgets.holder if isinstance(widgets, LazyWidgets) else widgets.__getitem__
     groups = []
     if vehicle is not None:
         groups.append(("Vehicle", [("preset", "select", held("preset"), None, "preset"),

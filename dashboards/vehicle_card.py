@@ -17,6 +17,7 @@ from rollover import Scenario, presets
 from rollover.notes import assumption_note
 
 from . import controls as C
+from . import lazy_controls as LC
 from . import vehicle_io as VIO
 from .accessibility import FILE_INPUT_CSS
 from .dashboard_common import LazyMessage
@@ -33,7 +34,7 @@ class VehicleCard(pn.viewable.Viewer):
 
     Parameters
     ----------
-    preset_control : dashboards.controls.LazyControl or panel widget
+    preset_control : dashboards.lazy_controls.LazyControl or panel widget
         The preset choice (the dashboard's ``preset`` parameter), drawn by the control card.
     on_reset : callable
         Called by the reset button.
@@ -60,7 +61,7 @@ class VehicleCard(pn.viewable.Viewer):
             button.on_click(on_reset)
             return button if guard is None else guard(button, {"clicks": C.press_check(RESET_LABEL)})
         #: The reset button, drawn by the control card; its Panel Button made on first press (or look-up).
-        self.reset_control = C.ButtonControl(RESET_LABEL, make_reset)
+        self.reset_control = LC.ButtonControl(RESET_LABEL, make_reset)
         self.download = pn.widgets.FileDownload(
             callback=self.vehicle_file, filename="vehicle.json", label="Download vehicle", embed=False,
             color="default", css_classes=["rv-w-vehicle_download"], width=140)
@@ -76,7 +77,7 @@ class VehicleCard(pn.viewable.Viewer):
     def preset(self):
         """The preset's Select widget (made on first use)."""
         control = self.preset_control
-        return control.widget if isinstance(control, C.LazyControl) else control
+        return control.widget if isinstance(control, LC.LazyControl) else control
 
     @property
     def reset(self):

@@ -1,5 +1,5 @@
 """The sidebar's controls drawn from their declarations, each widget made on first use
-(dashboards.controls.ParameterControl, LazyWidgets; dashboards.control_card)."""
+(dashboards.lazy_controls: ParameterControl, ButtonControl, LazyWidgets; dashboards.control_card)."""
 from __future__ import annotations
 
 import math
@@ -7,6 +7,7 @@ import math
 import pytest
 
 from dashboards import controls as C
+from dashboards import lazy_controls as LC
 from dashboards.control_card import _WidgetControl, control_item
 
 pytestmark = pytest.mark.dashboard(n_durations=20)
@@ -57,7 +58,7 @@ def test_a_control_shows_the_same_value_before_and_after_its_widget_is_made():
 
     lazy, made = create_dashboard(), create_dashboard()
     for key, control in lazy.widgets.controls.items():
-        if isinstance(control, C.ButtonControl):
+        if isinstance(control, LC.ButtonControl):
             continue
         made.widgets[key]  # this one's widget exists, the other's not
         for value in _model_values(control):
@@ -103,9 +104,9 @@ def test_lazy_widgets_behave_as_a_mapping():
     made = []
 
     def control(key):
-        return C.ButtonControl(key, lambda: made.append(key) or _Widget(key))
+        return LC.ButtonControl(key, lambda: made.append(key) or _Widget(key))
 
-    w = C.LazyWidgets({"a": "held a", "b": control("b")})
+    w = LC.LazyWidgets({"a": "held a", "b": control("b")})
     assert list(w) == ["a", "b"] and len(w) == 2 and "b" in w and made == []
     assert w.holder("b") is w.controls["b"] and w.made() == {"a": "held a"}
     assert w["b"].key == "b" and w["b"] is w["b"] and made == ["b"] and list(w.made()) == ["a", "b"]
