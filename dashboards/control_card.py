@@ -27,7 +27,7 @@ from rollover.resources import read_asset_text
 
 from . import panel_compat as compat
 from .controls import label_name_unit
-from .lazy_controls import LazyControl, LazyWidgets
+from .lazy_controls import PAGE_PROPERTY, LazyControl, LazyWidgets, widget_page_value
 
 __all__ = ["ControlCard", "CONTROL_CARD_JS", "CONTROL_CARD_CSS", "control_item"]
 
@@ -73,10 +73,6 @@ CONTROL_CARD_CSS = """
 .rv-ctl-note { color: #595959; font-size: 11px; margin: 2px 0 0 0; line-height: 1.25; }
 """
 
-#: The Bokeh property a control's page value stands for, by kind.
-_PROPERTY = {"slider": "value", "number": "value", "range": "value", "select": "value", "choice": "active",
-             "check": "active"}
-
 
 def _decimals(number_format):
     """Digits after the point of a numbro format ("0.000" -> 3, "0,0" -> 0)."""
@@ -111,9 +107,7 @@ class _WidgetControl:
         return _described(self.kind, self.widget)
 
     def page_value(self):
-        if self.kind == "button":
-            return None
-        return compat.widget_properties(self.widget, {"value": self.widget.value}).get(_PROPERTY[self.kind])
+        return widget_page_value(self.widget, self.kind)
 
     def watch(self, callback):
         self.widget.param.watch(lambda event: callback(), "value")
@@ -239,7 +233,7 @@ class ControlCard(JSComponent):
         if self._kinds[key] == "range" and isinstance(value, list) and len(value) == 2:
             value = tuple(value)  # (JSON has no tuples; a range widget takes one)
         try:
-            compat.client_change(widget, {_PROPERTY[self._kinds[key]]: value})
+            compat.client_change(widget, {PAGE_PROPERTY[self._kinds[key]]: value})
         finally:
             shown = self._shown(key)
             if self.values.get(key) != shown:

@@ -14,8 +14,21 @@ from __future__ import annotations
 from collections.abc import MutableMapping
 
 from . import panel_compat as compat
+from .controls import declaration
 
-__all__ = ["LazyControl", "ButtonControl", "ParameterControl", "LazyWidgets"]
+__all__ = ["PAGE_PROPERTY", "widget_page_value", "LazyControl", "ButtonControl", "ParameterControl", "LazyWidgets"]
+
+#: The Bokeh property a control's page value stands for, by kind.
+PAGE_PROPERTY = {"slider": "value", "number": "value", "range": "value", "select": "value", "choice": "active",
+                 "check": "active"}
+
+
+def widget_page_value(widget, kind):
+    """The value of a control of ``kind`` as the page shows it: its Panel ``widget``'s own Bokeh property (None
+    for a button)."""
+    if kind not in PAGE_PROPERTY:
+        return None
+    return compat.widget_properties(widget, {"value": widget.value}).get(PAGE_PROPERTY[kind])
 
 
 class LazyControl:
@@ -99,24 +112,22 @@ class ParameterControl(LazyControl):
         self.owner, self.name, self.kind = owner, name, kind
         self._options = options
 
-    def _spec(self):
-        return next((p for p in getattr(type(self.owner), "declarations", ()) if p.name == self.name), None)
-
     def _values(self):
         return list(self._options.values()) if self._options else list(self.owner.param[self.name].objects)
 
     def describe(self):
         """What the card draws, as the widget would have it: ``label``, and by kind ``start``, ``end``,
         ``step``, ``format`` (a slider), ``step`` (a number box), ``labels`` (a choice)."""
-        p, spec = self.owner.param[self.name], self._spec()
+        p = self.owner.param[self.name]
         if self.kind == "slider":
+            spec = declaration(self.owner, self.name)
             lo, hi = p.get_soft_bounds()
             if spec.display:
                 return dict(label=spec.display_label, start=round(spec.to_display(lo), 9),
                             end=round(spec.to_display(hi), 9), step=spec.step, format=spec.number_format)
             return dict(label=p.label, start=lo, end=hi, step=spec.step, format=spec.number_format)
         if self.kind == "number":
-            return dict(label=p.label, step=spec.step)
+            return dict(label=p.label, step=declaration(self.owner, self.name).step)
         if self.kind in ("choice", "select"):
             labels = list(self._options) if self._options else [str(o) for o in p.objects]
             return dict(label=p.label, labels=labels)
@@ -126,12 +137,10 @@ class ParameterControl(LazyControl):
         """The value as the page shows it (the widget's Bokeh property: a slider's number in its display unit,
         a choice's option index, a checkbox's state); once the widget is made, the widget's own."""
         if self._widget is not None:
-            prop = {"slider": "value", "number": "value", "select": "value", "choice": "active",
-                    "check": "active"}[self.kind]
-            return compat.widget_properties(self._widget, {"value": self._widget.value}).get(prop)
+            return widget_page_value(self._widget, self.kind)
         value = getattr(self.owner, self.name)
         if self.kind == "slider":
-            spec = self._spec()
+            spec = declaration(self.owner, self.name)
             return spec.to_display(value) if spec.display else value
         if self.kind == "choice":
             values = self._values()
