@@ -579,3 +579,39 @@ def test_no_legend_has_more_than_six_entries(dash, key):
     labels = dash.figures[key].legend.labels
     assert len(labels) <= 6, labels
     assert len(set(labels)) == len(labels)
+
+
+def test_a_figures_first_update_reuses_its_data_only_while_the_scenario_is_unchanged():
+    """A figure is built from the family's data; its first update shows that data again (no second computation)
+    unless the scenario changed in between, when it computes the new one."""
+    import dataclasses
+
+    import dashboards.families as FAM
+    from dashboards.tab_views import FamilyView
+    from rollover import Scenario
+
+    fam = FAM.FAMILIES[0]
+    calls = []
+
+    def counted(scenario):
+        calls.append(scenario.lateral_speed)
+        return fam.data(scenario)
+
+    spy = dataclasses.replace(fam, data=counted)
+    s = Scenario(n_durations=20)
+    view = FamilyView(spy, scenario=s)
+    view.build()
+    view.update()
+    assert len(calls) == 1 and view.plotted is not None
+    view.update()  # a later update computes again
+    assert len(calls) == 2
+
+    s2 = Scenario(n_durations=20)
+    changed = FamilyView(spy, scenario=s2)
+    changed.build()
+    s2.lateral_speed = 9.0  # moved between the build and the first update
+    changed.update()
+    assert calls[-1] == 9.0 and len(calls) == 4
+    fresh = fam.data(s2)
+    assert all(np.array_equal(a["k"], b["k"], equal_nan=True)
+               for a, b in zip(changed.plotted["curves"], fresh["curves"]))
