@@ -11,6 +11,8 @@
 """
 from __future__ import annotations
 
+import functools
+
 import param
 from bokeh.models import CustomJS
 from panel.custom import JSComponent
@@ -82,11 +84,18 @@ def notebook_script():
                                css_classes=["rv-a11y-script"], sizing_mode="fixed")
 
 
+@functools.lru_cache(maxsize=None)
+def _page_template():
+    """:data:`PAGE_TEMPLATE`, compiled once for every page a server renders."""
+    from .panel_compat import compiled_page_template
+    return compiled_page_template(PAGE_TEMPLATE)
+
+
 def install_page(doc):
     """Give a served session's document the page template, the accessibility script and the upload's
     size check in the browser (:mod:`dashboards.upload_limit`)."""
     from .upload_limit import install_upload_limit
 
-    doc.template = PAGE_TEMPLATE
+    doc.template = _page_template()
     doc.js_on_event("document_ready", a11y_callback())
     install_upload_limit(doc)

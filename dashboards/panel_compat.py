@@ -22,6 +22,10 @@ hook                   what it touches                                          
 ``link_pass``          ``Callback._process_callbacks`` in ``Viewable.               Panel's own (every model
                        _preprocessing_hooks`` and ``Callback.registry``             of every new root walked)
                        (:func:`install_link_pass`)
+``page_render``        ``panel.io.server.patch_model_css`` (the page's stylesheets  Panel's own (each root's
+                       found from the document's model index,                      models walked; the template
+                       :func:`install_page_stylesheets`) and ``panel.io.server.     compiled per page)
+                       _env`` (:func:`compiled_page_template`)
 ``host_check``         ``pn.config``'s process-wide values                         ``pn.config`` as it is;
                        (``_param__private``), the session request's Tornado        the Host header's port;
                        request (``_request``) and its socket                       the token's headers only
@@ -40,6 +44,8 @@ __all__ = ["TESTED", "version_tuple", "in_range", "hook_enabled",
            "guard_json_patches", "bokeh_property_lookups", "replace_attribute", "install_init_params",
            "init_params_installed", "uninstall_init_params",
            "install_link_pass", "link_pass_installed", "uninstall_link_pass",
+           "install_page_stylesheets", "page_stylesheets_installed", "uninstall_page_stylesheets",
+           "compiled_page_template",
            "panel_dist", "wrap_notebook_diff",
            "process_wide_config", "set_process_wide_config", "arrived_request", "listening_port",
            "tornado_application"]
@@ -52,6 +58,7 @@ TESTED = {
     "host_check": ("panel", (1, 9), (1, 10)),
     "init_params": ("panel", (1, 9), (1, 10)),
     "link_pass": ("panel", (1, 9), (1, 10)),
+    "page_render": ("panel", (1, 9), (1, 10)),
 }
 _warned = set()
 
@@ -296,6 +303,75 @@ def uninstall_link_pass():
         hooks = Viewable._preprocessing_hooks
         hooks[:] = [Callback._process_callbacks if getattr(h, "__func__", None) is _link_pass_where_linked else h
                     for h in hooks]
+
+
+# ---- a served page: its stylesheets and its template ---------------------------------------------
+_panel_patch_css = []  # Panel's own panel.io.server.patch_model_css, while replaced
+
+
+def _patch_css_from_index(root, dist_url):
+    """Panel's ``patch_model_css`` (point the page's ``ImportedStyleSheet`` addresses at this server's copy),
+    with the stylesheets found in the document's model index instead of a walk over every model of ``root``.
+
+    Panel 1.9 renders a served page by calling it once per root (the app, its Location and BrowserInfo):
+    three walks over a session's ~100 models, 5 ms per page. While the document is not frozen its index is
+    the models of all its roots (Bokeh recomputes it on every change), so one pass over the index patches
+    the same stylesheets (those of the other roots too, which the same loop patches anyway; patching one
+    twice changes nothing). A root outside a document, or a frozen document, takes Panel's own walk."""
+    from bokeh.models import ImportedStyleSheet
+    from panel.io.resources import patch_stylesheet
+    from panel.io.state import state
+
+    doc = root.document
+    if doc is None or doc.models._freeze_count or root not in doc.roots:
+        return _panel_patch_css[0](root, dist_url)
+    held = doc.callbacks.hold_value
+    events = list(doc.callbacks._held_events)
+    doc.hold()
+    for model in list(doc.models):
+        if isinstance(model, ImportedStyleSheet):
+            patch_stylesheet(model, dist_url)
+    doc.callbacks._held_events = events
+    if held or not state._loaded.get(doc):
+        doc.callbacks._hold = held
+    else:
+        doc.unhold()
+
+
+def install_page_stylesheets():
+    """Make a served page find its stylesheets in the document's model index (:func:`_patch_css_from_index`).
+    Returns True if installed (now or before), False outside the tested Panel versions."""
+    if _panel_patch_css:
+        return True
+    if not hook_enabled("page_render"):
+        return False
+    from panel.io import server
+
+    _panel_patch_css.append(server.patch_model_css)
+    server.patch_model_css = _patch_css_from_index
+    return True
+
+
+def page_stylesheets_installed():
+    """True while :func:`install_page_stylesheets` replaces Panel's per-root walk."""
+    return bool(_panel_patch_css)
+
+
+def uninstall_page_stylesheets():
+    """Put Panel's own ``patch_model_css`` back."""
+    if _panel_patch_css:
+        from panel.io import server
+        server.patch_model_css = _panel_patch_css.pop()
+
+
+def compiled_page_template(text):
+    """``text`` (a Jinja block that extends Panel's page) compiled once, as Panel compiles a document's string
+    template on every page it renders (``html_page_for_render_items``); ``text`` itself outside the tested
+    Panel versions (Panel then compiles it per page)."""
+    if not hook_enabled("page_render"):
+        return text
+    from panel.io.server import _env
+    return _env.from_string("{% extends base %}\n" + text)
 
 
 # ---- the notebook's stylesheets (dashboards.notebook) -------------------------------------------

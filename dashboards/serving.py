@@ -182,11 +182,13 @@ def prepare_for_sessions(build=None):
 def cheaper_sessions():
     """The per-session speed-ups that leave the garbage collector alone: :func:`skip_developer_checks`, the
     Bokeh defaults cache, Panel's one-pass first properties and its link pass only where a root holds a link.
-    Returns whether the last three are on."""
+    Returns whether the last three are on. (Also: a served page finds its stylesheets in the document's model
+    index, :func:`dashboards.panel_compat.install_page_stylesheets`.)"""
     skip_developer_checks()
     defaults = bokeh_defaults.install()  # a session's Bokeh defaults, worked out once per class
     one_pass = compat.install_init_params()  # a Panel object's first model properties in one pass
     links = compat.install_link_pass()  # no walk over a new root's models where it holds no link
+    compat.install_page_stylesheets()  # a page's stylesheets from the document's index, not three walks
     return defaults, one_pass, links
 
 

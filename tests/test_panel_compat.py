@@ -16,7 +16,7 @@ ROOT = Path(__file__).resolve().parents[1]
 #: replaces on a document (all only in panel_compat).
 PRIVATE = {"_process_events", "_models", "_changing", "_process_param_change", "_param__private",
            "_overridden_defaults", "_request", "_default", "_tornado", "apply_json_patch", "_init_params",
-           "_process_callbacks", "_preprocessing_hooks"}
+           "_process_callbacks", "_preprocessing_hooks", "_env", "_freeze_count", "_held_events", "_hold", "_loaded"}
 
 
 def test_only_the_compat_module_touches_private_panel_and_bokeh_attributes():
@@ -74,6 +74,10 @@ def test_outside_the_tested_range_each_hook_warns_once_and_falls_back(untested):
     with pytest.warns(RuntimeWarning, match="link_pass"):
         assert compat.install_link_pass() is False
     assert not compat.link_pass_installed()
+    with pytest.warns(RuntimeWarning, match="page_render"):
+        assert compat.install_page_stylesheets() is False
+        assert compat.compiled_page_template("{% block contents %}x{% endblock %}") == "{% block contents %}x{% endblock %}"
+    assert not compat.page_stylesheets_installed()
     with pytest.warns(RuntimeWarning, match="host_check"):
         assert compat.process_wide_config("sizing_mode") == pn.config.sizing_mode
         assert compat.arrived_request(type("R", (), {"_request": object()})()) is None
@@ -214,3 +218,76 @@ def test_the_link_pass_runs_panels_own_where_a_link_starts_at_a_bokeh_model():
         compat.uninstall_link_pass()
         Callback.registry.pop(div, None)
     del link
+
+
+def _document_with_stylesheets():
+    """A document of three roots, as a served session's (the app, then two small ones), whose Panel
+    components bring their stylesheets from Panel's CDN address."""
+    from bokeh.document import Document
+
+    doc = Document()
+    for part in (pn.Column(pn.widgets.Button(name="a"), pn.pane.HTML("x"), pn.Row(pn.widgets.FileDownload())),
+                 pn.widgets.Checkbox(name="b"), pn.pane.HTML("y")):
+        doc.add_root(part.get_root(doc))
+    return doc
+
+
+def _stylesheet_urls(doc):
+    from bokeh.models import ImportedStyleSheet
+    return sorted((i, m.url) for i, root in enumerate(doc.roots) for m in root.references()
+                  if isinstance(m, ImportedStyleSheet))
+
+
+def test_a_pages_stylesheets_from_the_document_index_are_the_ones_panel_patches():
+    from panel.io import server
+    from panel.io.resources import CDN_DIST, LOCAL_DIST
+
+    was = compat.page_stylesheets_installed()
+    compat.uninstall_page_stylesheets()
+    panels = server.patch_model_css
+    own, indexed = _document_with_stylesheets(), _document_with_stylesheets()
+    before = _stylesheet_urls(own)
+    assert len({i for i, _ in before}) == 3 and all(url.startswith(CDN_DIST) for _, url in before)
+    for root in own.roots:
+        panels(root, dist_url=LOCAL_DIST)
+    assert compat.install_page_stylesheets() is True and compat.install_page_stylesheets() is True
+    try:
+        assert server.patch_model_css is compat._patch_css_from_index and compat.page_stylesheets_installed()
+        walked = []
+        compat._panel_patch_css[0] = lambda root, dist_url: walked.append(root) or panels(root, dist_url)
+        for root in indexed.roots:
+            server.patch_model_css(root, dist_url=LOCAL_DIST)
+        assert walked == []  # no root walked: the document's index
+        assert _stylesheet_urls(indexed) == _stylesheet_urls(own) != before
+        assert all(url.startswith(LOCAL_DIST) for _, url in _stylesheet_urls(indexed))
+        frozen = _document_with_stylesheets()
+        with frozen.models.freeze():  # an index that may be behind the roots: Panel's own walk
+            server.patch_model_css(frozen.roots[0], dist_url=LOCAL_DIST)
+        assert walked == [frozen.roots[0]]
+    finally:
+        compat._panel_patch_css[:] = [panels]
+        compat.uninstall_page_stylesheets()
+    assert server.patch_model_css is panels and not compat.page_stylesheets_installed()
+    if was:
+        compat.install_page_stylesheets()
+
+
+def test_the_compiled_page_template_renders_the_page_panel_renders_from_its_text():
+    import re
+
+    from bokeh.embed.util import RenderItem
+    from panel.io.server import html_page_for_render_items
+
+    from dashboards.accessibility import PAGE_TEMPLATE, _page_template
+
+    def page(template):
+        html = html_page_for_render_items(("<script src='b.js'></script>", ""), {},
+                                          [RenderItem(token="t", roots=[], use_for_title=False)],
+                                          "Coach", template=template)
+        return re.sub(r'[0-9a-f]{8}-[0-9a-f]{4}-[0-9a-f]{4}-[0-9a-f]{4}-[0-9a-f]{12}|p\d{4,}', "ID", html)
+
+    compiled = compat.compiled_page_template(PAGE_TEMPLATE)
+    assert not isinstance(compiled, str) and _page_template() is _page_template()
+    text = page(PAGE_TEMPLATE)
+    assert page(compiled) == text
+    assert '<meta name="viewport"' in text and '<main aria-label="Coach tripped rollover">' in text
