@@ -14,7 +14,7 @@ from rollover import Scenario, presets
 from . import compare_view as CV
 from . import families as FAM
 from .dashboard_common import _html
-from .tab_views import FigureView
+from .tab_views import FigureView, figure_pane
 from .tables import compare_table_html, html_text, notes_html
 
 __all__ = ["CompareView"]
@@ -39,7 +39,7 @@ class CompareView(FigureView):
                                              sizing_mode="stretch_width")
         self.table = _html("rv-compare-table")
         self.notes = _html("rv-notes-compare")
-        self.figure = self.plot = self.legend = None
+        self.figure = self.plot = None
         self.rows = None  # the comparison table's rows (None for fewer than two vehicles)
         self.plotted = None
         self._texts = ("", "")
@@ -49,13 +49,12 @@ class CompareView(FigureView):
             return
         data = CV.compare_data([], [], self.scenario.lateral_speed, self.scenario.durations())
         fig = FAM._curves(CV.COMPARE_KEY, data, output_backend=self.output_backend, log_x=self.log_x, dashboard=True)
-        self.plot = pn.pane.Bokeh(fig.figure, sizing_mode="stretch_width")
-        self.legend = pn.pane.Bokeh(fig.legend, width=fig.legend.width, margin=0)
+        self.plot = figure_pane(fig)
         self.figure = fig
 
     def parts(self, csv_button=None):
         self.build()
-        return [self.choice, self.table, pn.Row(self.plot, self.legend, sizing_mode="stretch_width", margin=0),
+        return [self.choice, self.table, self.plot,
                 *([csv_button] if csv_button is not None else []), self.notes]
 
     def __panel__(self):

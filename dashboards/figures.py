@@ -321,14 +321,6 @@ class CurveFigure:
         for grid in fig.xgrid:
             grid.ticker = ticker
 
-    @property
-    def layout(self):
-        """The plot, with its legend beside it when the legend is separate (a Bokeh Row)."""
-        if self.legend is None:
-            return self.fig
-        from bokeh.layouts import row
-        return row(self.fig, self.legend, sizing_mode="stretch_width")
-
     @staticmethod
     def _set(src, **cols):
         """Assign only the columns that changed (a full replace when the length changes)."""

@@ -28,8 +28,24 @@ from .data import critical_speed_data
 from .sections import EQUATIONS, MATH_CSS, paper_check_html
 from .tables import notes_html, speed_table_html, standards_html
 
-__all__ = ["FigureView", "FamilyView", "SpeedTableView", "PaperCheckView", "ValidityView", "ControlNotes", "EquationsView",
+__all__ = ["figure_pane", "FigureView", "FamilyView", "SpeedTableView", "PaperCheckView", "ValidityView", "ControlNotes", "EquationsView",
            "empty_data"]
+
+
+def figure_pane(fig):
+    """One Bokeh pane showing ``fig`` (a figure object of :mod:`dashboards.figures`) and, where it has one, its
+    legend beside it, both in one Bokeh ``Row`` that wraps the legend below the plot under 900 px.
+
+    (One Panel object, where a Panel Row of a plot pane and a legend pane is three: each costs a served session
+    about 1.5 ms to make, render and discard; the page gets the same Bokeh Row.)"""
+    from bokeh.models import Row
+
+    legend = getattr(fig, "legend", None)
+    if legend is None:
+        return pn.pane.Bokeh(fig.figure, sizing_mode="stretch_width")
+    row = Row(children=[fig.figure, legend], sizing_mode="stretch_width", margin=0, align="start",
+              min_width=(fig.figure.min_width or 0) + legend.width, stylesheets=[WRAP_CSS])
+    return pn.pane.Bokeh(row, sizing_mode="stretch_width", margin=0)
 
 
 def empty_data(family, scenario):
@@ -88,7 +104,7 @@ class FamilyView(FigureView):
         super().__init__(**params)
         self.family = family
         self.key = family.key
-        self.figure = self.plot = self.legend = self.notes = self.variant_note = self.player = None
+        self.figure = self.plot = self.notes = self.variant_note = self.player = None
         self.plotted = None
         self._notes_text = ""
         self._built_from = None  # (scenario state, data) the figure was built with
@@ -107,9 +123,7 @@ class FamilyView(FigureView):
         except ValueError:
             first = empty_data(fam, self.scenario)
         fig = fam.builder(fam.key, first, output_backend=self.output_backend, log_x=self.log_x, dashboard=True)
-        self.plot = pn.pane.Bokeh(fig.figure, sizing_mode="stretch_width")
-        if getattr(fig, "legend", None) is not None:
-            self.legend = pn.pane.Bokeh(fig.legend, width=fig.legend.width, margin=0)
+        self.plot = figure_pane(fig)
         motion = isinstance(fig, F.MotionFigure)
         self.notes = _html(f"rv-notes-{fam.key}")
         if motion:
@@ -135,8 +149,7 @@ class FamilyView(FigureView):
         """What the view shows, in order (a tab holds them directly, with no Column of their own)."""
         self.build()
         parts = [self.variant_note] if self.variant_note is not None else []
-        parts.append(pn.Row(self.plot, self.legend, sizing_mode="stretch_width", margin=0, stylesheets=[WRAP_CSS])
-                     if self.legend is not None else self.plot)
+        parts.append(self.plot)
         if self.player is not None:
             parts.append(self.player)
         parts.append(self.notes)

@@ -256,10 +256,10 @@ def test_duration_range_and_log_axis(dash):
     dash.log_x = False
     fig = dash.figures["obstacle_vy0"].figure
     assert type(fig.x_scale).__name__ == "LinearScale"
-    assert dash.families["obstacle_vy0"].plot.object is fig
+    assert dash.families["obstacle_vy0"].plot.object.children == [fig, dash.figures["obstacle_vy0"].legend]
     open_tab(dash, "two_vehicle_z")
     fig = dash.figures["two_vehicle_z"].figure
-    assert type(fig.x_scale).__name__ == "LinearScale" and dash.families["two_vehicle_z"].plot.object is fig
+    assert type(fig.x_scale).__name__ == "LinearScale" and dash.families["two_vehicle_z"].plot.object.children[0] is fig
     s = Scenario(duration_min=0.01, duration_max=2.0)
     assert same(k_of(dash, "two_vehicle_z"), s.two_vehicle_curve("z").value)
 
@@ -387,7 +387,7 @@ def test_every_no_force_band_is_one_renderer_in_its_statuss_colour(dash):
             assert (color, alpha) == (style["color"], style["alpha"])
     # the legend's band entry hides that one renderer
     tags = set(strips[0].tags)
-    assert len(tags) == 1 and next(iter(tags)) in dash.families["obstacle_vy0"].legend.object.js_property_callbacks[
+    assert len(tags) == 1 and next(iter(tags)) in dash.figures["obstacle_vy0"].legend.js_property_callbacks[
         "change:active"][0].code
 
 
@@ -467,6 +467,24 @@ def test_server_session_builds_the_first_tab_and_the_rest_on_first_view(served_f
         assert any(type(m).__name__ == "KaTeX" for m in doc.models)
 
 
+def test_a_figure_and_its_legend_are_one_pane_of_the_page(served_first_document):
+    """The k–Δt figure and its legend: one Bokeh pane holding a Bokeh Row that wraps the legend below the plot
+    under 900 px (a Panel Row of a plot pane and a legend pane was three Panel objects per session)."""
+    import panel as pn
+    from bokeh.models import Row
+
+    from dashboards.accessibility import WRAP_CSS
+
+    d, doc = served_first_document
+    fig = d.figures["obstacle_vy0"]
+    row = d.families["obstacle_vy0"].plot.object
+    assert isinstance(row, Row) and row.children == [fig.fig, fig.legend] and row.document is doc
+    assert WRAP_CSS in row.stylesheets and row.sizing_mode == "stretch_width"
+    page = d.__panel__()
+    assert [p.object for p in page.select(pn.pane.Bokeh) if p.object in (fig.fig, fig.legend)] == []
+    assert len(page.select()) <= 27  # Panel objects on the first page (29 with the Panel Row of two panes)
+
+
 def test_served_first_document_stays_small(served_first_document):
     """A session's server CPU and the page's first load grow with the number of Bokeh
     models in its first document. Before: 381 models, 150 of them a legend figure of 12 proxy renderers
@@ -500,7 +518,7 @@ def test_served_first_document_stays_small(served_first_document):
     for plot in plots:  # one filter and one selection policy per figure
         assert len({r.view.filter for r in plot.renderers}) == 1
         assert len({r.data_source.selection_policy for r in plot.renderers}) == 1
-    legend = d.families["obstacle_vy0"].legend.object
+    legend = d.figures["obstacle_vy0"].legend
     assert isinstance(legend, CheckboxGroup) and doc.get_model_by_id(legend.id) is legend
     assert legend.active == list(range(len(legend.labels)))
 
