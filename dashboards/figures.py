@@ -183,7 +183,11 @@ class CurveFigure:
 
     ``sources`` maps each curve key to its source (Bokeh ``name`` ``"<figure key>:<curve key>"``,
     columns ``dt``, ``k``; the highlighted curve's source also has ``top`` and draws the "rollover"
-    shading above it, ``sources["rollover"]``); ``bands`` holds the no-force bands of every status
+    shading above it, ``sources["rollover"]``), except for the curves that share a legend entry: those
+    (the paper's V_y0 family; with one line dash and width) are one ``MultiLine`` renderer whose source is
+    ``sources[<entry key>]`` (name ``"<figure key>:<entry key>"``, columns ``xs``, ``ys``, ``name``,
+    ``line_color``, a row per curve; :meth:`curve_k` reads any curve's values);
+    ``bands`` holds the no-force bands of every status
     (``x0``, ``x1``, ``status``, ``fill_color``, ``fill_alpha``; name ``"<key>:bands"``) and ``line_<line key>``
     the reference lines (names ``"<key>:line_<line key>"``).
     :meth:`update` sends only the columns that changed, so zoom and pan survive an update.
@@ -236,14 +240,31 @@ class CurveFigure:
             entries[f"line_{line['key']}"] = [line["label"], "line", look, r, "line", ("x", "y")]
             curve_renderers.append(r)
         self._curve_renderers = {}
+        # curves that share a legend entry (not the highlighted one): one MultiLine renderer, where a
+        # renderer each made five Bokeh models per curve (15 fewer for the paper's four V_y0 curves)
+        self._grouped = _shared_entry_groups(data["curves"], self._highlight)  # curve key -> (entry key, row)
+        multi_lines = {}  # entry key -> its MultiLine renderer
         for c in data["curves"]:
-            src = hl_src if c["key"] == self._highlight else source(dict(dt=dt, k=c["k"]), f"{key}:{c['key']}")
             look = dict(line_color=c["color"], line_width=c["width"], line_dash=c["dash"])
-            r = glyph(src, "Line", x="dt", y="k", name=c.get("name", c["label"]), **look)
-            self.sources[c["key"]] = src
+            entries[c["key"]] = [c["label"], "line", look, None, "line", ("x", "y")]
+            group = self._grouped.get(c["key"])
+            if group is not None:
+                entry_key, row = group
+                if row == 0:
+                    rows = [g for g in data["curves"] if self._grouped.get(g["key"], (None,))[0] == entry_key]
+                    src = source(_multi_line_data(dt, rows), f"{key}:{entry_key}")
+                    r = glyph(src, "MultiLine", xs="xs", ys="ys", line_color="line_color", line_width=c["width"],
+                              line_dash=c["dash"], name=c["legend"][1])
+                    self.sources[entry_key], multi_lines[entry_key] = src, r
+                    curve_renderers.append(r)
+                r = multi_lines[entry_key]
+            else:
+                src = hl_src if c["key"] == self._highlight else source(dict(dt=dt, k=c["k"]), f"{key}:{c['key']}")
+                r = glyph(src, "Line", x="dt", y="k", name=c.get("name", c["label"]), **look)
+                self.sources[c["key"]] = src
+                curve_renderers.append(r)
             self._curve_renderers[c["key"]] = r
-            curve_renderers.append(r)
-            entries[c["key"]] = [c["label"], "line", look, r, "line", ("x", "y")]
+            entries[c["key"]][3] = r
         order = [c["key"] for c in data["curves"]] + [f"line_{ln['key']}" for ln in data["lines"]] + \
             ["rollover"] + [f"band_{st}" for st in band_statuses()]
         fig.x_range.renderers = curve_renderers
@@ -283,9 +304,21 @@ class CurveFigure:
             fig.add_layout(models.Legend(items=[self._items[k] for k in legend_order], click_policy="hide",
                                          label_text_font_size="11px", spacing=0, glyph_height=14, glyph_width=22),
                            "right")
-        fig.add_tools(models.HoverTool(renderers=list(self._curve_renderers.values()),
+        lines = [r for r in dict.fromkeys(self._curve_renderers.values()) if r not in multi_lines.values()]
+        fig.add_tools(models.HoverTool(renderers=lines,
                                        tooltips=[("curve", "$name"), ("Δt [s]", "@dt{0.0000}"), ("k [-]", "@k{0.000}")]))
+        if multi_lines:  # (a MultiLine's curve is its row's name; the values are the nearest point's)
+            fig.add_tools(models.HoverTool(renderers=list(multi_lines.values()), tooltips=[
+                ("curve", "@name"), ("Δt [s]", "$snap_x{0.0000}"), ("k [-]", "$snap_y{0.000}")]))
         self.update(data, force=True)
+
+    def curve_k(self, key):
+        """The values k [-] the figure draws for curve ``key`` (from its own source or its MultiLine row)."""
+        group = self._grouped.get(key)
+        if group is None:
+            return np.asarray(self.sources[key].data["k"], dtype=float)
+        entry_key, row = group
+        return np.asarray(self.sources[entry_key].data["ys"][row], dtype=float)
 
     def _set_label(self, key, label):
         """Set a legend entry's label if it changed (the widget's labels or the Legend item's); an entry
@@ -341,9 +374,21 @@ class CurveFigure:
         title = data.get(self._title_key, data["title"])
         if fig.title.text != title:
             fig.title.text = title
-        dt_changed = force or not _same(self.sources[data["curves"][0]["key"]].data["dt"], dt)
+        dt_changed = force or not _same(self.sources[self._highlight].data["dt"], dt)
         top = 1e6 if self.log_y else 1e3
+        rows = {}  # entry key -> its curves, in row order
         for c in data["curves"]:
+            if c["key"] in self._grouped:
+                rows.setdefault(self._grouped[c["key"]][0], []).append(c)
+        for entry_key, curves in rows.items():
+            src, new = self.sources[entry_key], _multi_line_data(dt, curves)
+            if dt_changed:
+                src.data = new
+            else:
+                self._set(src, ys=new["ys"], name=new["name"])
+        for c in data["curves"]:
+            if c["key"] in self._grouped:
+                continue
             src = self.sources[c["key"]]
             cols = dict(k=c["k"])
             if c["key"] == self._highlight:
@@ -368,6 +413,26 @@ class CurveFigure:
                   fill_color=np.array([styles[b["status"]]["color"] for b in bands], dtype=str),
                   fill_alpha=np.array([styles[b["status"]]["alpha"] for b in bands], dtype=float))
         # (the legend keeps its band entry: toggling an item re-renders the whole legend)
+
+
+def _shared_entry_groups(curves, highlight):
+    """Curve key -> (legend entry key, row) for the curves drawn as rows of one MultiLine: two or more that
+    share a legend entry and one line dash and width, other than the highlighted curve (which carries the
+    rollover shading). (BokehJS draws a dash given per row as a solid line: a k_Gy solid and k_Gz dashed
+    pair keeps a renderer each.)"""
+    by_entry = {}
+    for c in curves:
+        if c["key"] != highlight and c.get("legend"):
+            by_entry.setdefault(c["legend"][0], []).append(c)
+    return {c["key"]: (entry, row) for entry, group in by_entry.items()
+            if len(group) > 1 and len({(c["dash"], c["width"]) for c in group}) == 1
+            for row, c in enumerate(group)}
+
+
+def _multi_line_data(dt, curves):
+    """A MultiLine source's columns: a row per curve (its Δt [s] and k [-], name and colour)."""
+    return dict(xs=[dt] * len(curves), ys=[np.asarray(c["k"], dtype=float) for c in curves],
+                name=[c.get("name", c["label"]) for c in curves], line_color=[c["color"] for c in curves])
 
 
 def _top(k, top):

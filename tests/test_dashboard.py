@@ -25,7 +25,7 @@ from rollover import ALWAYS_ROLLS, OUTSIDE_MODEL, Coach, Scenario, from_kmh, pap
 
 
 def k_of(dash, key, curve="current"):
-    return np.asarray(dash.figures[key].sources[curve].data["k"], dtype=float)
+    return dash.figures[key].curve_k(curve)
 
 
 def band_data(dash, key, status):
@@ -501,11 +501,12 @@ def test_served_first_document_stays_small(served_first_document):
     choices and card were about a dozen models each: 166; the cross-section an SVG drawing in one HTML pane, in
     place of its bare Plot, sources, glyphs and annotations (27 models fewer): 136; the four cards of controls one page element: 130; the tab bar one page element and the open tab's
     panel, where Panel's Tabs made a panel model per tab and a placeholder per hidden tab: 111; the Vehicle card
-    a card of the same element (its Card, Select, button and note panes gone): 104."""
+    a card of the same element (its Card, Select, button and note panes gone): 104; the paper's four V_y0 curves
+    one MultiLine renderer (a source, selection, view and glyph, not four of each), with a hover tool of its own: 89."""
     from bokeh.models import CheckboxGroup, GlyphRenderer, Plot
 
     d, doc = served_first_document
-    assert len(doc.models) <= 104
+    assert len(doc.models) <= 89
     plots = [m for m in doc.models if isinstance(m, Plot)]
     assert [p.name for p in plots] == ["obstacle_vy0"]  # no legend figure beside the plot, the coach drawn in SVG
     drawing = [m for m in doc.models if "rv-cross-section" in (getattr(m, "css_classes", None) or [])]
@@ -582,13 +583,37 @@ def test_legend_entries_toggle_their_own_renderers(dash):
         i = fig._legend_order.index(fig._legend_key[c["key"]])
         assert legend.labels[i] == (c["legend"] or (None, c["label"]))[1]
         assert fig._curve_renderers[c["key"]] in tagged[tags[i]]
-    family = tagged[tags[fig._legend_order.index("vy0_family")]]  # the paper's four speeds: one entry
-    assert sorted(r.name for r in family) == [f"V_y0 = {v} km/h" for v in (10, 20, 30, 40)]
+    family = tagged[tags[fig._legend_order.index("vy0_family")]]  # the paper's four speeds: one entry,
+    assert [type(r.glyph).__name__ for r in family] == ["MultiLine"]  # one renderer, a row per speed
+    assert list(family[0].data_source.data["name"]) == [f"V_y0 = {v} km/h" for v in (10, 20, 30, 40)]
     assert tagged[tags[fig._legend_order.index("current")]] == [fig._curve_renderers["current"]]
     assert [r.data_source for r in tagged[tags[fig._legend_order.index("rollover")]]] == [fig.sources["rollover"]]
     bands = tagged[tags[fig._legend_order.index("bands")]]
     assert len(bands) == 1 and type(bands[0].glyph).__name__ == "VStrip"  # every status's bands: one renderer
     assert bands[0].data_source is fig.sources["bands"]
+
+
+def test_curves_sharing_a_legend_entry_and_a_line_style_are_rows_of_one_multiline(dash):
+    """The paper's four V_y0 curves: one MultiLine whose rows are the model's curves, before and after a change
+    of the vehicle; a H_p's k_Gy (solid) and k_Gz (dashed) keep a line each (BokehJS draws a per-row dash solid)."""
+    from bokeh.models import MultiLine
+
+    fig = dash.figures["obstacle_vy0"]
+    src = fig.sources["vy0_family"]
+    assert src.name == "obstacle_vy0:vy0_family"
+    for mass in (None, dash.coach.mass * 1.3):
+        if mass is not None:
+            dash.coach.mass = mass
+        family = [c for c in D.obstacle_vy0_data(dash.scenario)["curves"] if c["key"].startswith("vy0_")]
+        assert len(family) == 4 and list(src.data["name"]) == [c["name"] for c in family]
+        for c in family:
+            assert same(fig.curve_k(c["key"]), c["k"]) and same(c["k"], k_of(dash, "obstacle_vy0", c["key"]))
+        assert same(src.data["xs"][0], dash.scenario.durations())
+    assert [type(r.glyph) for r in fig.fig.renderers].count(MultiLine) == 1
+    open_tab(dash, "two_vehicle_hp")
+    hp = dash.figures["two_vehicle_hp"]
+    assert not any(isinstance(r.glyph, MultiLine) for r in hp.fig.renderers)
+    assert same(hp.curve_k("hp_0.6_z"), hp.sources["hp_0.6_z"].data["k"])
 
 
 @pytest.mark.parametrize("key", [f.key for f in FAM.FAMILIES if f.is_curve])

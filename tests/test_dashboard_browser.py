@@ -19,7 +19,9 @@ pytestmark = pytest.mark.browser
 SOURCE_JS = """(name) => {
   const doc = Bokeh.documents[0];
   const s = doc.get_model_by_name(name);
-  return s == null ? null : Array.from(s.data.k, x => Number.isFinite(x) ? x : null);
+  const values = (k) => Array.from(k, x => Number.isFinite(x) ? x : null);
+  if (s == null) return null;
+  return s.data.k != null ? values(s.data.k) : Array.from(s.data.ys, values);  // a curve, or a MultiLine's rows
 }"""
 MODEL_JS = """(cls) => {
   const doc = Bokeh.documents[0];
@@ -106,11 +108,12 @@ def test_page_loads_offline_without_errors(session, artifacts_dir):
 
 def test_vy0_slider_moves_the_curve_and_the_outcome(session):
     before = session.source("obstacle_vy0:current")
-    family = session.source("obstacle_vy0:vy0_10")
+    family = session.source("obstacle_vy0:vy0_family")  # the paper's four V_y0 curves, one MultiLine
+    assert len(family) == 4 and all(len(row) == len(before) for row in family)
     _, v = session.drag("lateral_speed", 60)
     assert v > 17.0  # above CVS = 16.7 km/h
     session.wait(lambda: session.source("obstacle_vy0:current") != before, "k_G curve did not change")
-    assert session.source("obstacle_vy0:vy0_10") == family  # the paper's family stays
+    assert session.source("obstacle_vy0:vy0_family") == family  # the paper's family stays
     session.wait(lambda: "on its side" in session.outcome(), f"outcome did not change: {session.outcome()}")
     assert session.table_cell("CVS") == "16.68"  # V_y0 moves no critical speed (CVS = 16.685 km/h, 2 decimals)
 
@@ -189,9 +192,10 @@ def test_legend_hides_and_shows_a_curve(session):
     """The legend beside the plot is one CheckboxGroup (no legend figure of proxy
     renderers): unticking an entry hides its curve in the page, ticking it shows it again."""
     page = session.page
-    visible = """() => [...Bokeh.documents[0].all_models].filter(
-        m => m.type == 'GlyphRenderer' && /^V_y0 = [0-9]+ km\\/h$/.test(m.name)).map(m => m.visible)"""
-    assert page.evaluate(visible)[:4] == [True] * 4
+    visible = """() => [...Bokeh.documents[0].all_models].filter(  // the paper's four V_y0 curves: one MultiLine
+        m => m.type == 'GlyphRenderer' && m.glyph.type == 'MultiLine' && m.name.startsWith('V_y0 = 10, 20, 30, 40 km/h')
+      ).map(m => m.visible)"""
+    assert page.evaluate(visible) == [True]
     entry = page.locator(".rv-legend label", has_text="V_y0 = 10, 20, 30, 40 km/h").first  # one entry for the four
     entry.scroll_into_view_if_needed()
     entry.click()
