@@ -275,6 +275,9 @@ class CurveFigure:
         shared_entry.update({f"line_{ln['key']}": ln.get("legend") for ln in data["lines"]})
         shared_entry.update({f"band_{st}": ("bands", STATUS_BANDS_LEGEND) for st in band_statuses()})
         self._legend_key, legend_entries = {}, {}
+        # an entry declared with a label of its own keeps it, also where its key is one of its curves' keys
+        # (a H_p's entry "hp_0.6" holds the curves "hp_0.6" and "hp_0.6_z")
+        self._declared = {k for k, entry in shared_entry.items() if entry}
         for k in order:
             entry_key, entry_label = shared_entry.get(k) or (k, None)
             self._legend_key[k] = entry_key
@@ -323,7 +326,7 @@ class CurveFigure:
     def _set_label(self, key, label):
         """Set a legend entry's label if it changed (the widget's labels or the Legend item's); an entry
         shared by several curves or lines keeps its own label."""
-        if self._legend_key.get(key, key) != key:
+        if self._legend_key.get(key, key) != key or key in self._declared:
             return
         if self._legend_order is not None:
             labels = self.legend.labels

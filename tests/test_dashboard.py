@@ -617,6 +617,18 @@ def test_curves_sharing_a_legend_entry_and_a_line_style_are_rows_of_one_multilin
 
 
 @pytest.mark.parametrize("key", [f.key for f in FAM.FAMILIES if f.is_curve])
+def test_a_shared_legend_entry_shows_its_declared_label(dash, key):
+    """An entry that several curves share says what it holds ("H_p = 0.6 m: k_Gy solid, k_Gz dashed"), also
+    where its key is one of its curves' (it said "k_Gy, H_p = 0.6 m", the first curve's own label, after the
+    first update); a curve with an entry of its own shows its label."""
+    open_tab(dash, key)
+    fig = dash.figures[key]
+    for c in FAM.family(key).data(dash.scenario)["curves"]:
+        i = fig._legend_order.index(fig._legend_key[c["key"]])
+        assert fig.legend.labels[i] == (c["legend"] or (None, c["label"]))[1], c["key"]
+
+
+@pytest.mark.parametrize("key", [f.key for f in FAM.FAMILIES if f.is_curve])
 def test_no_legend_has_more_than_six_entries(dash, key):
     """The families' legends group the paper's family curves, shared reference lines and all the status bands."""
     labels = dash.figures[key].legend.labels
