@@ -22,6 +22,9 @@ hook                   what it touches                                          
 ``link_pass``          ``Callback._process_callbacks`` in ``Viewable.               Panel's own (every model
                        _preprocessing_hooks`` and ``Callback.registry``             of every new root walked)
                        (:func:`install_link_pass`)
+``pane_layout``        ``PaneBase.__init__``, ``PaneBase._sync_layoutable`` and a    Panel's own (every pane
+                       ``layout`` property on ``PaneBase``: a pane's layout made     makes its layout Row)
+                       on first use (:func:`install_pane_layout_on_use`)
 ``page_render``        ``panel.io.server.patch_model_css`` (the page's stylesheets  Panel's own (each root's
                        found from the document's model index,                      models walked; the template
                        :func:`install_page_stylesheets`) and ``panel.io.server.     compiled per page)
@@ -46,6 +49,7 @@ __all__ = ["TESTED", "version_tuple", "in_range", "hook_enabled",
            "install_link_pass", "link_pass_installed", "uninstall_link_pass",
            "install_page_stylesheets", "page_stylesheets_installed", "uninstall_page_stylesheets",
            "compiled_page_template",
+           "install_pane_layout_on_use", "pane_layout_on_use_installed", "uninstall_pane_layout_on_use",
            "panel_dist", "wrap_notebook_diff",
            "process_wide_config", "set_process_wide_config", "arrived_request", "listening_port",
            "tornado_application"]
@@ -59,6 +63,7 @@ TESTED = {
     "init_params": ("panel", (1, 9), (1, 10)),
     "link_pass": ("panel", (1, 9), (1, 10)),
     "page_render": ("panel", (1, 9), (1, 10)),
+    "pane_layout": ("panel", (1, 9), (1, 10)),
 }
 _warned = set()
 
@@ -372,6 +377,86 @@ def compiled_page_template(text):
         return text
     from panel.io.server import _env
     return _env.from_string("{% extends base %}\n" + text)
+
+
+# ---- a pane's layout, made on first use -----------------------------------------------------------
+_panel_pane = {}  # Panel's own PaneBase.__init__ and _sync_layoutable (kept: a pane made while replaced calls them)
+_pane_installed = []
+
+
+def _pane_init(self, object=None, **params):
+    """Panel 1.9's ``PaneBase.__init__`` without making the pane's ``layout`` (a Row holding the pane) yet.
+
+    Panel makes that Row for every pane; it is used where the pane is shown on its own (``get_root`` of the pane,
+    ``pn.panel``), never where the pane sits in a layout, as every pane of the dashboard does (13 of a served
+    session's 46 Panel objects, each a Parameterized with watchers). Here it is made when first read, with the
+    parameters the pane was made with and then its current ones (:func:`_pane_layout`)."""
+    from panel.pane.base import PaneBase
+    from panel.viewable import Layoutable
+
+    self._object_changing = False
+    super(PaneBase, self).__init__(object=object, **params)
+    if not hasattr(self, "_internal_callbacks"):
+        self._internal_callbacks = []
+    applies = self.applies(self.object, **(params if self._applies_kw else {}))
+    if (isinstance(applies, bool) and not applies) and self.object is not None:
+        self._type_error(self.object)
+    self.__dict__["_rv_layout_params"] = {k: v for k, v in params.items()
+                                          if k in Layoutable.param and k not in self._skip_layoutable}
+    self._internal_callbacks.append(self.param.watch(self._sync_layoutable, list(Layoutable.param)))
+
+
+def _pane_layout(self):
+    layout = self.__dict__.get("_rv_layout")
+    if layout is None:
+        layout = self.__dict__["_rv_layout"] = self.default_layout(self, **self.__dict__.pop("_rv_layout_params", {}))
+        _panel_pane["sync"](self)  # as Panel does once it has made the layout
+    return layout
+
+
+def _set_pane_layout(self, layout):
+    self.__dict__["_rv_layout"] = layout
+    self.__dict__.pop("_rv_layout_params", None)
+
+
+def _sync_layout_if_made(self, *events):
+    """Panel's ``_sync_layoutable``, for a pane whose layout exists (one made later syncs when made)."""
+    if self.__dict__.get("_rv_layout") is not None:
+        _panel_pane["sync"](self, *events)
+
+
+def install_pane_layout_on_use():
+    """Make each new pane's layout Row on first use (:func:`_pane_init`). Returns True if installed (now or
+    before), False outside the tested Panel versions."""
+    if _pane_installed:
+        return True
+    if not hook_enabled("pane_layout"):
+        return False
+    from panel.pane.base import PaneBase
+
+    if not _panel_pane:
+        _panel_pane.update(init=PaneBase.__dict__["__init__"], sync=PaneBase.__dict__["_sync_layoutable"])
+    _pane_installed.append(True)
+    PaneBase.__init__ = _pane_init
+    PaneBase._sync_layoutable = _sync_layout_if_made
+    PaneBase.layout = property(_pane_layout, _set_pane_layout)
+    return True
+
+
+def pane_layout_on_use_installed():
+    """True while :func:`install_pane_layout_on_use` replaces Panel's pane set-up."""
+    return bool(_pane_installed)
+
+
+def uninstall_pane_layout_on_use():
+    """Put Panel's own pane set-up back. (The ``layout`` property stays: a pane made meanwhile makes its layout
+    when first read, and Panel's own set-up stores a new pane's layout through it.)"""
+    if _pane_installed:
+        from panel.pane.base import PaneBase
+
+        PaneBase.__init__ = _panel_pane["init"]
+        PaneBase._sync_layoutable = _panel_pane["sync"]
+        _pane_installed.clear()
 
 
 # ---- the notebook's stylesheets (dashboards.notebook) -------------------------------------------

@@ -18,7 +18,10 @@ A serving process is also made cheaper per session: Bokeh's per-session
 developer checks are off (:func:`skip_developer_checks`), Bokeh's property defaults are worked out
 once per model class (:mod:`dashboards.bokeh_defaults`), a Panel object's first model properties are
 worked out in one pass (:func:`dashboards.panel_compat.install_init_params`), Panel's pass for JS links walks only
-a root that holds one (:func:`dashboards.panel_compat.install_link_pass`), and the garbage collector is warmed up,
+a root that holds one (:func:`dashboards.panel_compat.install_link_pass`), a pane makes the layout Row Panel gives
+it only where it is shown on its own (:func:`dashboards.panel_compat.install_pane_layout_on_use`), a page finds its
+stylesheets in the document's model index (:func:`dashboards.panel_compat.install_page_stylesheets`), and the
+garbage collector is warmed up,
 frozen and given a higher young-generation threshold (:func:`prepare_for_sessions`). ``panel serve app.py``
 gets the same at its first session (:func:`tune_serving_process`).
 """
@@ -183,12 +186,14 @@ def cheaper_sessions():
     """The per-session speed-ups that leave the garbage collector alone: :func:`skip_developer_checks`, the
     Bokeh defaults cache, Panel's one-pass first properties and its link pass only where a root holds a link.
     Returns whether the last three are on. (Also: a served page finds its stylesheets in the document's model
-    index, :func:`dashboards.panel_compat.install_page_stylesheets`.)"""
+    index, :func:`dashboards.panel_compat.install_page_stylesheets`, and a pane makes its layout Row on first
+    use, :func:`dashboards.panel_compat.install_pane_layout_on_use`.)"""
     skip_developer_checks()
     defaults = bokeh_defaults.install()  # a session's Bokeh defaults, worked out once per class
     one_pass = compat.install_init_params()  # a Panel object's first model properties in one pass
     links = compat.install_link_pass()  # no walk over a new root's models where it holds no link
     compat.install_page_stylesheets()  # a page's stylesheets from the document's index, not three walks
+    compat.install_pane_layout_on_use()  # a pane's own layout Row only where it is shown alone
     return defaults, one_pass, links
 
 

@@ -123,17 +123,19 @@ def pytest_collection_finish(session):
 
 @contextmanager
 def _cheaper_model_defaults():
-    """Bokeh's per-class property defaults memoised, Panel's first model properties in one pass and its link
-    pass where a root holds a link, for a ``with`` block only: what a served session builds with (:func:`dashboards.serving.cheaper_sessions`,
+    """Bokeh's per-class property defaults memoised, Panel's first model properties in one pass, its link
+    pass where a root holds a link and a pane's layout made on first use, for a ``with`` block only: what a served session builds with (:func:`dashboards.serving.cheaper_sessions`,
     minus skipping Bokeh's developer checks, which the tests keep on). Both give Bokeh's and Panel's own
     answers (tests/test_bokeh_defaults.py, tests/test_panel_compat.py); outside the block every test sees
     Bokeh and Panel as shipped."""
     from dashboards import bokeh_defaults, panel_compat
 
     one_pass_was, links_was = panel_compat.init_params_installed(), panel_compat.link_pass_installed()
+    layouts_was = panel_compat.pane_layout_on_use_installed()
     with bokeh_defaults.cached_defaults():
         panel_compat.install_init_params()
         panel_compat.install_link_pass()
+        panel_compat.install_pane_layout_on_use()
         try:
             yield
         finally:
@@ -141,6 +143,8 @@ def _cheaper_model_defaults():
                 panel_compat.uninstall_init_params()
             if not links_was:
                 panel_compat.uninstall_link_pass()
+            if not layouts_was:
+                panel_compat.uninstall_pane_layout_on_use()
 
 
 @pytest.fixture

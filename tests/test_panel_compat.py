@@ -16,7 +16,9 @@ ROOT = Path(__file__).resolve().parents[1]
 #: replaces on a document (all only in panel_compat).
 PRIVATE = {"_process_events", "_models", "_changing", "_process_param_change", "_param__private",
            "_overridden_defaults", "_request", "_default", "_tornado", "apply_json_patch", "_init_params",
-           "_process_callbacks", "_preprocessing_hooks", "_env", "_freeze_count", "_held_events", "_hold", "_loaded"}
+           "_process_callbacks", "_preprocessing_hooks", "_env", "_freeze_count", "_held_events", "_hold", "_loaded",
+           "_sync_layoutable", "_skip_layoutable", "_applies_kw", "_type_error", "_internal_callbacks",
+           "_object_changing"}
 
 
 def test_only_the_compat_module_touches_private_panel_and_bokeh_attributes():
@@ -74,6 +76,9 @@ def test_outside_the_tested_range_each_hook_warns_once_and_falls_back(untested):
     with pytest.warns(RuntimeWarning, match="link_pass"):
         assert compat.install_link_pass() is False
     assert not compat.link_pass_installed()
+    with pytest.warns(RuntimeWarning, match="pane_layout"):
+        assert compat.install_pane_layout_on_use() is False
+    assert not compat.pane_layout_on_use_installed()
     with pytest.warns(RuntimeWarning, match="page_render"):
         assert compat.install_page_stylesheets() is False
         assert compat.compiled_page_template("{% block contents %}x{% endblock %}") == "{% block contents %}x{% endblock %}"
@@ -291,3 +296,56 @@ def test_the_compiled_page_template_renders_the_page_panel_renders_from_its_text
     text = page(PAGE_TEMPLATE)
     assert page(compiled) == text
     assert '<meta name="viewport"' in text and '<main aria-label="Coach tripped rollover">' in text
+
+
+def _panes():
+    """Panes as the dashboard makes them (each kind, with the layout parameters it gives them)."""
+    from bokeh.models import Div
+
+    return [pn.pane.HTML("<b>x</b>", stylesheets=[":host{color:red}"], css_classes=["n"], sizing_mode="stretch_width"),
+            pn.pane.HTML("", margin=(5, 10), width=200), pn.pane.Alert("a", alert_type="warning", visible=False),
+            pn.pane.LaTeX("$$x$$", renderer="katex"), pn.pane.Bokeh(Div(text="d"), sizing_mode="stretch_width", margin=0),
+            pn.pane.Markdown("m", height=50, margin=(1, 2, 3, 4))]
+
+
+def _layout_state(pane):
+    layout = pane.layout
+    return type(layout).__name__, [id(o) == id(pane) for o in layout], \
+        {k: v for k, v in layout.param.values().items() if k not in ("name", "objects")}
+
+
+def test_a_panes_layout_made_on_first_use_is_the_one_panel_makes():
+    from bokeh.document import Document
+
+    was = compat.pane_layout_on_use_installed()
+    compat.uninstall_pane_layout_on_use()
+    try:
+        own = _panes()
+        for pane in own[:2]:
+            pane.param.update(width=320, visible=False)  # changed before the layout is read
+        expected = [_layout_state(p) for p in own]
+        alone = [type(p.get_root(Document())).__name__ for p in _panes()]  # a pane shown on its own
+        assert "Row" in alone  # (one whose root is its layout)
+        assert compat.install_pane_layout_on_use() is True and compat.install_pane_layout_on_use() is True
+        made = _panes()
+        assert not any("_rv_layout" in p.__dict__ for p in made)  # no layout until read
+        pn.Column(*made).get_root(Document())  # shown inside a layout: still none
+        assert not any("_rv_layout" in p.__dict__ for p in made)
+        for pane in made[:2]:
+            pane.param.update(width=320, visible=False)
+        assert [_layout_state(p) for p in made] == expected
+        made[0].width = 400  # a layout once made follows the pane, as Panel's does
+        own[0].width = 400
+        assert _layout_state(made[0]) == _layout_state(own[0])
+        assert [type(p.get_root(Document())).__name__ for p in _panes()] == alone
+        assert isinstance(pn.panel("text"), pn.pane.Markdown)
+        later = _panes()[1]  # made now, its layout first read after uninstalling
+    finally:
+        compat.uninstall_pane_layout_on_use()
+    twin = _panes()[1]  # Panel's own
+    for pane in (later, twin):
+        pane.param.update(width=320, visible=False)
+        pane.width = 250
+    assert _layout_state(later) == _layout_state(twin) and not compat.pane_layout_on_use_installed()
+    if was:
+        compat.install_pane_layout_on_use()
