@@ -7,7 +7,8 @@ Measured in one run, dashboard against a one-figure Panel app (one slider, one B
       (``d.__panel__().get_root(Document())``), ``time.process_time()``;
     - server: CPU time of the server process (``psutil``) per new session opened with Bokeh's client
       API (``bokeh.client.pull_session``: websocket, session built, document pulled) and per HTTP
-      ``GET /app`` (what a browser's first request costs: the session is built there);
+      ``GET /app`` (what a browser's first request costs: the session is built there); the mean of
+      ``--sessions`` rounds, each round one session of every server in turn;
 (b) first load [s]: headless Chromium (Debian's /usr/bin/chromium via Playwright, a fresh browser
     context per load, so a cold cache) from ``goto`` until the first plot's data source is in the page,
     a canvas is visible and an animation frame has been painted;
@@ -134,25 +135,31 @@ def client_modules():
     import panel.models.widgets  # noqa: F401
 
 
-def server_session_cost(proc, url, n):
-    """Median server CPU [s] per pull_session (websocket session) and per HTTP GET of the page."""
+def server_session_cost(servers, n):
+    """Server CPU [s] per pull_session (websocket session) and per HTTP GET of the page, for each of
+    ``servers`` (name -> (psutil process, url)), the servers taken in turn for each of the ``n`` rounds (a
+    slower or faster spell of a shared machine falls on all of them). Returns name -> (pull, GET), each the
+    mean over the rounds: ``psutil`` counts CPU in 10 ms ticks, which a median of single sessions keeps
+    (0.12 or 0.13 s) and a mean averages out."""
     from bokeh.client import pull_session
 
-    pulls, gets = [], []
+    pulls = {name: [] for name in servers}
+    gets = {name: [] for name in servers}
     for _ in range(n):
-        wait_idle(proc)
-        c0 = cpu_seconds(proc)
-        session = pull_session(url=url)
-        wait_idle(proc)
-        pulls.append(cpu_seconds(proc) - c0)
-        session.close()
-        wait_idle(proc)
-        c0 = cpu_seconds(proc)
-        with urllib.request.urlopen(url, timeout=60) as resp:
-            resp.read()
-        wait_idle(proc)
-        gets.append(cpu_seconds(proc) - c0)
-    return statistics.median(pulls), statistics.median(gets)
+        for name, (proc, url) in servers.items():
+            wait_idle(proc)
+            c0 = cpu_seconds(proc)
+            session = pull_session(url=url)
+            wait_idle(proc)
+            pulls[name].append(cpu_seconds(proc) - c0)
+            session.close()
+            wait_idle(proc)
+            c0 = cpu_seconds(proc)
+            with urllib.request.urlopen(url, timeout=60) as resp:
+                resp.read()
+            wait_idle(proc)
+            gets[name].append(cpu_seconds(proc) - c0)
+    return {name: (statistics.mean(pulls[name]), statistics.mean(gets[name])) for name in servers}
 
 
 class CardValue:
@@ -405,11 +412,14 @@ def main(argv=None):
                 wait_until_serving(b_url, old, timeout=120)
             client_modules()
             d_proc, r_proc = psutil.Process(dash.pid), psutil.Process(ref.pid)
-            d_pull, d_get = server_session_cost(d_proc, d_url, args.sessions)
-            r_pull, r_get = server_session_cost(r_proc, r_url, args.sessions)
+            servers = {"dashboard": (d_proc, d_url), "one-figure app": (r_proc, r_url)}
             if old is not None:
                 b_proc = psutil.Process(old.pid)
-                b_pull, b_get = server_session_cost(b_proc, b_url, args.sessions)
+                servers["dashboard before"] = (b_proc, b_url)
+            costs = server_session_cost(servers, args.sessions)
+            (d_pull, d_get), (r_pull, r_get) = costs["dashboard"], costs["one-figure app"]
+            if old is not None:
+                b_pull, b_get = costs["dashboard before"]
             urls = {"dashboard": (d_url, "obstacle_vy0:current"), "one-figure app": (r_url, "trivial:line")}
             if old is not None:
                 urls["dashboard before"] = (b_url, "obstacle_vy0:current")
@@ -443,17 +453,18 @@ def main(argv=None):
             finally:
                 stop_server(multi)
 
-    print(f"Session cost, dashboard vs one-figure Panel app (medians of {args.sessions}; CPU seconds)")
+    print(f"Session cost, dashboard vs one-figure Panel app (in-process: median of {args.sessions}; server: mean "
+          f"of {args.sessions}, the servers in turn; CPU seconds)")
     print(f"{'':44s} {'dashboard':>10s} {'one-fig':>10s} {'ratio':>7s}")
     rows = [("in-process build (create + get_root) [s]", build["dashboard"], build["one-figure app"]),
             ("server CPU per pull_session (ws) [s]", d_pull, r_pull),
             ("server CPU per GET /app (page) [s]", d_get, r_get)]
     for label, d, r in rows:
-        print(f"{label:44s} {d:10.3f} {r:10.3f} {d / r:7.1f}")
+        print(f"{label:44s} {d:10.3f} {r:10.3f} {d / r:7.2f}")
     if args.before:
         for label, b, d, r in (("server CPU per pull_session (ws) [s]", b_pull, d_pull, r_pull),
                                ("server CPU per GET /app (page) [s]", b_get, d_get, r_get)):
-            print(f"  before: {label:36s} {b:10.3f} (ratio to one-figure {b / r:.1f}; after / before {d / b:.2f})")
+            print(f"  before: {label:36s} {b:10.3f} (ratio to one-figure {b / r:.2f}; after / before {d / b:.2f})")
     print(f"  -> sessions/s one process builds (1 / CPU per GET): {1 / d_get:.2f} "
           f"(30 students at once: {30 * d_get:.0f} s of CPU queued; goal <= 0.2 s per session)")
     if loads:
