@@ -44,7 +44,7 @@ import warnings
 
 __all__ = ["TESTED", "version_tuple", "in_range", "hook_enabled",
            "wrap_process_events", "client_change", "widget_models", "widget_properties", "mark_own_change",
-           "guard_json_patches", "bokeh_property_lookups", "replace_attribute", "install_init_params",
+           "guard_json_patches", "bokeh_property_lookups", "install_init_params",
            "init_params_installed", "uninstall_init_params",
            "install_link_pass", "link_pass_installed", "uninstall_link_pass",
            "install_page_stylesheets", "page_stylesheets_installed", "uninstall_page_stylesheets",
@@ -198,8 +198,52 @@ def property_default(prop):
     return prop._default
 
 
+class _Replacement:
+    """One attribute of Panel replaced by one of ours behind a hook's version gate: ``install()`` (once; True if
+    installed now or before, False outside the tested versions), ``installed()``, ``uninstall()`` and
+    ``original`` (Panel's own, while replaced). ``where()`` imports and returns the object that holds it."""
+
+    def __init__(self, hook, where, name, replacement):
+        self.hook, self.where, self.name, self.replacement = hook, where, name, replacement
+        self._original = []
+
+    @property
+    def original(self):
+        return self._original[0]
+
+    @original.setter
+    def original(self, value):  # (tests: Panel's own, watched)
+        self._original[0] = value
+
+    def install(self):
+        if self._original:
+            return True
+        if not hook_enabled(self.hook):
+            return False
+        owner = self.where()
+        self._original.append(owner.__dict__[self.name] if isinstance(owner, type) else getattr(owner, self.name))
+        setattr(owner, self.name, self.replacement)
+        return True
+
+    def installed(self):
+        return bool(self._original)
+
+    def uninstall(self):
+        if self._original:
+            setattr(self.where(), self.name, self._original.pop())
+
+
+def _syncable():
+    from panel.reactive import Syncable
+    return Syncable
+
+
+def _panel_server_module():
+    from panel.io import server
+    return server
+
+
 # ---- a widget's first model properties in one pass (a serving speed-up) ---------------------------
-_panel_init_params = []  # Panel's own Syncable._init_params, while replaced
 
 
 def _init_params_one_pass(self):
@@ -215,6 +259,9 @@ def _init_params_one_pass(self):
     return params
 
 
+_INIT_PARAMS = _Replacement("init_params", _syncable, "_init_params", _init_params_one_pass)
+
+
 def install_init_params():
     """Replace ``Syncable._init_params`` by :func:`_init_params_one_pass` (same result).
 
@@ -224,28 +271,17 @@ def install_init_params():
     override ``_init_params`` and call ``super()`` get the one pass too. Returns True if installed
     (now or before), False outside the tested Panel versions.
     """
-    if _panel_init_params:
-        return True
-    if not hook_enabled("init_params"):
-        return False
-    from panel.reactive import Syncable
-
-    _panel_init_params.append(Syncable.__dict__["_init_params"])
-    Syncable._init_params = _init_params_one_pass
-    return True
+    return _INIT_PARAMS.install()
 
 
 def init_params_installed():
     """True while :func:`install_init_params` replaces Panel's own ``Syncable._init_params``."""
-    return bool(_panel_init_params)
+    return _INIT_PARAMS.installed()
 
 
 def uninstall_init_params():
     """Put Panel's own ``Syncable._init_params`` back."""
-    if _panel_init_params:
-        from panel.reactive import Syncable
-
-        Syncable._init_params = _panel_init_params.pop()
+    _INIT_PARAMS.uninstall()
 
 
 # ---- Panel's pass over a new root for its JS links ------------------------------------------------
@@ -311,9 +347,6 @@ def uninstall_link_pass():
 
 
 # ---- a served page: its stylesheets and its template ---------------------------------------------
-_panel_patch_css = []  # Panel's own panel.io.server.patch_model_css, while replaced
-
-
 def _patch_css_from_index(root, dist_url):
     """Panel's ``patch_model_css`` (point the page's ``ImportedStyleSheet`` addresses at this server's copy),
     with the stylesheets found in the document's model index instead of a walk over every model of ``root``.
@@ -329,7 +362,7 @@ def _patch_css_from_index(root, dist_url):
 
     doc = root.document
     if doc is None or doc.models._freeze_count or root not in doc.roots:
-        return _panel_patch_css[0](root, dist_url)
+        return _PAGE_CSS.original(root, dist_url)
     held = doc.callbacks.hold_value
     events = list(doc.callbacks._held_events)
     doc.hold()
@@ -343,30 +376,23 @@ def _patch_css_from_index(root, dist_url):
         doc.unhold()
 
 
+_PAGE_CSS = _Replacement("page_render", _panel_server_module, "patch_model_css", _patch_css_from_index)
+
+
 def install_page_stylesheets():
     """Make a served page find its stylesheets in the document's model index (:func:`_patch_css_from_index`).
     Returns True if installed (now or before), False outside the tested Panel versions."""
-    if _panel_patch_css:
-        return True
-    if not hook_enabled("page_render"):
-        return False
-    from panel.io import server
-
-    _panel_patch_css.append(server.patch_model_css)
-    server.patch_model_css = _patch_css_from_index
-    return True
+    return _PAGE_CSS.install()
 
 
 def page_stylesheets_installed():
     """True while :func:`install_page_stylesheets` replaces Panel's per-root walk."""
-    return bool(_panel_patch_css)
+    return _PAGE_CSS.installed()
 
 
 def uninstall_page_stylesheets():
     """Put Panel's own ``patch_model_css`` back."""
-    if _panel_patch_css:
-        from panel.io import server
-        server.patch_model_css = _panel_patch_css.pop()
+    _PAGE_CSS.uninstall()
 
 
 def compiled_page_template(text):

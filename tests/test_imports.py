@@ -193,3 +193,41 @@ def test_from_package_import_name_is_an_edge_to_the_package_or_the_module(tmp_pa
                       "rollover/cli/__init__.py": "", "rollover/cli/render.py": "from .. import __version__, units\n",
                       "rollover/units.py": ""})
     assert import_graph(tmp_path)["rollover.cli.render"] == {"rollover", "rollover.units"}
+
+
+def _top_level_names(tree):
+    names = set()
+    for node in tree.body:
+        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
+            names.add(node.name)
+        elif isinstance(node, (ast.Assign, ast.AnnAssign)):
+            for target in (node.targets if isinstance(node, ast.Assign) else [node.target]):
+                for t in ast.walk(target):
+                    if isinstance(t, ast.Name):
+                        names.add(t.id)
+        elif isinstance(node, (ast.Import, ast.ImportFrom)):
+            names.update((a.asname or a.name).split(".")[0] for a in node.names)
+        elif isinstance(node, (ast.If, ast.Try)):  # (names defined under a top-level if/try)
+            names.update(_top_level_names(ast.Module(body=[n for n in ast.walk(node) if isinstance(n, ast.stmt)
+                                                           and n is not node], type_ignores=[])))
+    return names
+
+
+def test_every_name_a_module_exports_exists():
+    """``from module import *`` and the documentation read ``__all__``: each name in it is defined there."""
+    missing = []
+    for package in PACKAGES:
+        for path in sorted((ROOT / package).rglob("*.py")):
+            tree = ast.parse(path.read_text(encoding="utf-8"))
+            exported = [n for node in tree.body if isinstance(node, ast.Assign)
+                        and any(isinstance(t, ast.Name) and t.id == "__all__" for t in node.targets)
+                        for n in ast.literal_eval(node.value)]
+            defined = _top_level_names(tree)
+            if "__getattr__" in defined:  # a module that makes names on first use (rollover/__init__): ask it
+                import importlib
+                module = importlib.import_module(".".join(path.relative_to(ROOT).with_suffix("").parts[:-1]
+                                                          if path.name == "__init__.py"
+                                                          else path.relative_to(ROOT).with_suffix("").parts))
+                defined = {n for n in exported if hasattr(module, n)}
+            missing += [f"{path.relative_to(ROOT)}: {n}" for n in exported if n not in defined]
+    assert missing == []

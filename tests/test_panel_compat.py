@@ -259,7 +259,7 @@ def test_a_pages_stylesheets_from_the_document_index_are_the_ones_panel_patches(
     try:
         assert server.patch_model_css is compat._patch_css_from_index and compat.page_stylesheets_installed()
         walked = []
-        compat._panel_patch_css[0] = lambda root, dist_url: walked.append(root) or panels(root, dist_url)
+        compat._PAGE_CSS.original = lambda root, dist_url: walked.append(root) or panels(root, dist_url)
         for root in indexed.roots:
             server.patch_model_css(root, dist_url=LOCAL_DIST)
         assert walked == []  # no root walked: the document's index
@@ -270,7 +270,7 @@ def test_a_pages_stylesheets_from_the_document_index_are_the_ones_panel_patches(
             server.patch_model_css(frozen.roots[0], dist_url=LOCAL_DIST)
         assert walked == [frozen.roots[0]]
     finally:
-        compat._panel_patch_css[:] = [panels]
+        compat._PAGE_CSS.original = panels
         compat.uninstall_page_stylesheets()
     assert server.patch_model_css is panels and not compat.page_stylesheets_installed()
     if was:
