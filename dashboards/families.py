@@ -19,6 +19,7 @@ from typing import Callable, Optional
 
 from . import data as D
 from . import figures as F
+from .motion_figure import MotionFigure
 from .tables import html_text
 
 __all__ = ["FigureFamily", "FAMILIES", "SECTIONS", "family", "figure_data", "static_figures", "curve_keys"]
@@ -78,7 +79,7 @@ def _v2(key, data, *, output_backend="canvas", log_x=True, dashboard=False):
 
 
 def _motion(key, data, *, output_backend="canvas", log_x=True, dashboard=False):
-    return F.MotionFigure(data, output_backend=output_backend)
+    return MotionFigure(data, output_backend=output_backend)
 
 
 def _tilt(key, data, *, output_backend="canvas", log_x=True, dashboard=False):
@@ -156,7 +157,7 @@ def static_figures(scenario, *, output_backend="canvas", log_x=True, data=None):
             continue
         fig = fam.builder(fam.key, d, output_backend=output_backend, log_x=log_x)
         out[fam.key] = fig.figure
-        if isinstance(fig, F.MotionFigure) and fig.n_frames:
+        if isinstance(fig, MotionFigure) and fig.n_frames:
             slider = Slider(start=0, end=max(fig.n_frames - 1, 1), value=0, step=1, title="frame",
                             sizing_mode="stretch_width")
             slider.js_on_change("value", fig.js_frame_callback())

@@ -24,6 +24,7 @@ from rollover.outcome import outcome_predicate
 from . import figures as F
 from .accessibility import ALERT_CSS, WRAP_CSS
 from .dashboard_common import CONTROL_NOTES, CSS, LazyMessage, _html
+from .motion_figure import MotionFigure
 from .data import critical_speed_data
 from .sections import EQUATIONS, MATH_CSS, paper_check_html
 from .tables import notes_html, speed_table_html, standards_html
@@ -124,7 +125,7 @@ class FamilyView(FigureView):
             first = empty_data(fam, self.scenario)
         fig = fam.builder(fam.key, first, output_backend=self.output_backend, log_x=self.log_x, dashboard=True)
         self.plot = figure_pane(fig)
-        motion = isinstance(fig, F.MotionFigure)
+        motion = isinstance(fig, MotionFigure)
         self.notes = _html(f"rv-notes-{fam.key}")
         if motion:
             self.notes.css_classes = [f"rv-notes-{fam.key}", "rv-motion-info"]
@@ -141,7 +142,7 @@ class FamilyView(FigureView):
                                    loop_policy="once", show_loop_controls=False, css_classes=["rv-w-player"],
                                    sizing_mode="stretch_width")
         mf = motion_figure
-        player.jscallback(value=F.MotionFigure.FRAME_JS, args=dict(frames=mf.frames, body=mf.body, cg=mf.cg,
+        player.jscallback(value=MotionFigure.FRAME_JS, args=dict(frames=mf.frames, body=mf.body, cg=mf.cg,
                                                                    label=mf.label))
         return player
 

@@ -130,7 +130,7 @@ def test_sweep_button_steps_the_vy0_slider_in_the_page():
 def test_motion_label_never_says_minus_zero_degrees():
     import numpy as np
 
-    from dashboards.figures import MotionFigure
+    from dashboards.motion_figure import MotionFigure
 
     frames = MotionFigure._frames(dict(t=[0.0, 0.1, 0.2], roll_deg=[-0.04, -0.0, -1.26], cg_y=[0.0] * 3, cg_z=[1.0] * 3,
                                        phase=["a"] * 3, poly_y=[[0.0]] * 3, poly_z=[[0.0]] * 3))

@@ -44,7 +44,7 @@ LAYERS = (
     ("renderings and views", ("dashboards.tables", "dashboards.sections", "dashboards.figures", "dashboards.families",
                               "dashboards.engine_view", "dashboards.uncertainty_figures", "dashboards.uncertainty_worker",
                               "dashboards.uncertainty_charts", "dashboards.uncertainty_data", "dashboards.uncertainty_view",
-                              "dashboards.cross_section_figure", "dashboards.tilt_figure", "dashboards.downloads",
+                              "dashboards.cross_section_figure", "dashboards.tilt_figure", "dashboards.motion_figure", "dashboards.downloads",
                               "dashboards.report_embed", "dashboards.glossary_view", "dashboards.energy_bars",
                               "dashboards.control_card", "dashboards.tab_bar")),
     ("documents", ("dashboards.report", "dashboards.fleet_report")),
