@@ -183,8 +183,8 @@ class CurveFigure:
 
     ``sources`` maps each curve key to its source (Bokeh ``name`` ``"<figure key>:<curve key>"``,
     columns ``dt``, ``k``; the highlighted curve's source also has ``top`` and draws the "rollover"
-    shading above it, ``sources["rollover"]``), except for the curves that share a legend entry: those
-    (the paper's V_y0 family; with one line dash and width) are one ``MultiLine`` renderer whose source is
+    shading above it, ``sources["rollover"]``), except for the curves that share a legend entry and one line
+    dash and width (the paper's V_y0 family): those are one ``MultiLine`` renderer whose source is
     ``sources[<entry key>]`` (name ``"<figure key>:<entry key>"``, columns ``xs``, ``ys``, ``name``,
     ``line_color``, a row per curve; :meth:`curve_k` reads any curve's values);
     ``bands`` holds the no-force bands of every status

@@ -414,8 +414,8 @@ def _pane_init(self, object=None, **params):
     """Panel 1.9's ``PaneBase.__init__`` without making the pane's ``layout`` (a Row holding the pane) yet.
 
     Panel makes that Row for every pane; it is used where the pane is shown on its own (``get_root`` of the pane,
-    ``pn.panel``), never where the pane sits in a layout, as every pane of the dashboard does (13 of a served
-    session's 46 Panel objects, each a Parameterized with watchers). Here it is made when first read, with the
+    ``pn.panel``), never where the pane sits in a layout, as every pane of the dashboard does (12 of a served
+    session's 43 Panel objects, each a Parameterized with watchers). Here it is made when first read, with the
     parameters the pane was made with and then its current ones (:func:`_pane_layout`)."""
     from panel.pane.base import PaneBase
     from panel.viewable import Layoutable
