@@ -183,28 +183,30 @@ def prepare_for_sessions(build=None):
 
 
 def cheaper_sessions():
-    """The per-session speed-ups that leave the garbage collector alone: :func:`skip_developer_checks`, the
-    Bokeh defaults cache, Panel's one-pass first properties and its link pass only where a root holds a link.
-    Returns whether the last three are on. (Also: a served page finds its stylesheets in the document's model
-    index, :func:`dashboards.panel_compat.install_page_stylesheets`, and a pane makes its layout Row on first
-    use, :func:`dashboards.panel_compat.install_pane_layout_on_use`.)"""
+    """The per-session speed-ups that leave the garbage collector alone: :func:`skip_developer_checks`, then
+    each of :data:`SESSION_SPEEDUPS`. Returns, for each of those, whether it is on (False outside the
+    versions it was tested with)."""
     skip_developer_checks()
-    defaults = bokeh_defaults.install()  # a session's Bokeh defaults, worked out once per class
-    one_pass = compat.install_init_params()  # a Panel object's first model properties in one pass
-    links = compat.install_link_pass()  # no walk over a new root's models where it holds no link
-    compat.install_page_stylesheets()  # a page's stylesheets from the document's index, not three walks
-    compat.install_pane_layout_on_use()  # a pane's own layout Row only where it is shown alone
-    return defaults, one_pass, links
+    return {name: install() for name, install in SESSION_SPEEDUPS.items()}
+
+
+#: What a serving process installs to build a session for less CPU (each gives Bokeh's or Panel's own result).
+SESSION_SPEEDUPS = {
+    "Bokeh defaults cache": bokeh_defaults.install,  # a session's Bokeh defaults, worked out once per class
+    "one-pass Panel properties": compat.install_init_params,  # a Panel object's first model properties
+    "link pass where linked": compat.install_link_pass,  # no walk over a new root's models where it holds no link
+    "page stylesheets from the index": compat.install_page_stylesheets,  # not three walks per page
+    "pane layout on first use": compat.install_pane_layout_on_use,  # a pane's own Row only where shown alone
+}
 
 
 _process_tuned = False
 
 
 def tune_serving_process(build=None):
-    """Make this process cheaper per session, once: :func:`skip_developer_checks`, the Bokeh defaults cache
-    (:mod:`dashboards.bokeh_defaults`), Panel's first model properties in one pass
-    (:func:`dashboards.panel_compat.install_init_params`) and :func:`prepare_for_sessions` (``build``: the
-    warm-up dashboard factory, or None to only tune the garbage collector).
+    """Make this process cheaper per session, once: :func:`cheaper_sessions` (the developer checks off and
+    :data:`SESSION_SPEEDUPS`) and :func:`prepare_for_sessions` (``build``: the warm-up dashboard factory, or
+    None to only tune the garbage collector).
 
     Called by :func:`serve_dashboard` before it serves, and by ``app.py`` (:func:`dashboards.app_guard.servable_app`)
     at the first session of a ``panel serve app.py`` process, so that both serving paths build a session
@@ -216,10 +218,9 @@ def tune_serving_process(build=None):
     if _process_tuned:
         return
     _process_tuned = True
-    defaults, one_pass, links = cheaper_sessions()
+    speedups = cheaper_sessions()
     prepare_for_sessions(build)
-    log.info("serving process tuned: Bokeh defaults cache %s, one-pass Panel properties %s, link pass where linked %s",
-             *("on" if on else "off" for on in (defaults, one_pass, links)))
+    log.info("serving process tuned: %s", ", ".join(f"{name} {'on' if on else 'off'}" for name, on in speedups.items()))
 
 
 def serve_dashboard(port=5006, address="127.0.0.1", allowed_hosts=(), show=False, start=True, num_procs=1,

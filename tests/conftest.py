@@ -124,27 +124,27 @@ def pytest_collection_finish(session):
 @contextmanager
 def _cheaper_model_defaults():
     """Bokeh's per-class property defaults memoised, Panel's first model properties in one pass, its link
-    pass where a root holds a link and a pane's layout made on first use, for a ``with`` block only: what a served session builds with (:func:`dashboards.serving.cheaper_sessions`,
-    minus skipping Bokeh's developer checks, which the tests keep on). Both give Bokeh's and Panel's own
-    answers (tests/test_bokeh_defaults.py, tests/test_panel_compat.py); outside the block every test sees
-    Bokeh and Panel as shipped."""
-    from dashboards import bokeh_defaults, panel_compat
+    pass where a root holds a link and a pane's layout made on first use, for a ``with`` block only: what a
+    served session builds with (:func:`dashboards.serving.cheaper_sessions`, minus skipping Bokeh's developer
+    checks, which the tests keep on, and the page's stylesheets, which no test's dashboard renders as a page).
+    Each gives Bokeh's and Panel's own answers (tests/test_bokeh_defaults.py, tests/test_panel_compat.py);
+    outside the block every test sees Bokeh and Panel as shipped."""
+    from dashboards import bokeh_defaults, panel_compat as compat
 
-    one_pass_was, links_was = panel_compat.init_params_installed(), panel_compat.link_pass_installed()
-    layouts_was = panel_compat.pane_layout_on_use_installed()
+    hooks = [(compat.init_params_installed, compat.install_init_params, compat.uninstall_init_params),
+             (compat.link_pass_installed, compat.install_link_pass, compat.uninstall_link_pass),
+             (compat.pane_layout_on_use_installed, compat.install_pane_layout_on_use,
+              compat.uninstall_pane_layout_on_use)]
+    was = [installed() for installed, _, _ in hooks]
     with bokeh_defaults.cached_defaults():
-        panel_compat.install_init_params()
-        panel_compat.install_link_pass()
-        panel_compat.install_pane_layout_on_use()
+        for _, install, _ in hooks:
+            install()
         try:
             yield
         finally:
-            if not one_pass_was:
-                panel_compat.uninstall_init_params()
-            if not links_was:
-                panel_compat.uninstall_link_pass()
-            if not layouts_was:
-                panel_compat.uninstall_pane_layout_on_use()
+            for (_, _, uninstall), on_before in zip(hooks, was):
+                if not on_before:
+                    uninstall()
 
 
 @pytest.fixture
